@@ -1,0 +1,48 @@
+# Each folder of src/ is one part of the physics and one library,
+# granlift_<part>, with its dependencies named here. A part's tests link only
+# that part, so a part can be built and tested alone.
+function(granlift_part name)
+  cmake_parse_arguments(P "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX "/cli/main\\.cpp$")
+  if(srcs)
+    add_library(granlift_${name} STATIC ${srcs})
+    target_include_directories(granlift_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(granlift_${name} PUBLIC ${P_DEPS} OpenMP::OpenMP_CXX fmt::fmt
+                          nlohmann_json::nlohmann_json)
+  else()
+    add_library(granlift_${name} INTERFACE)
+    target_include_directories(granlift_${name} INTERFACE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(granlift_${name} INTERFACE ${P_DEPS} OpenMP::OpenMP_CXX fmt::fmt
+                          nlohmann_json::nlohmann_json)
+  endif()
+endfunction()
+
+granlift_part(core)
+granlift_part(stats)
+granlift_part(theory)
+granlift_part(contact DEPS granlift_core)
+granlift_part(neighbor DEPS granlift_core)
+granlift_part(integrate DEPS granlift_core)
+granlift_part(control DEPS granlift_core)
+granlift_part(io DEPS granlift_theory tomlplusplus::tomlplusplus)
+granlift_part(measure DEPS granlift_core granlift_stats)
+granlift_part(cell DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
+              granlift_control granlift_measure granlift_io granlift_stats granlift_theory)
+granlift_part(study DEPS granlift_io)
+if(GRANLIFT_FLUID)
+  find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+  find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+  find_library(AMD_LIBRARY amd REQUIRED)
+  find_library(SSCONFIG_LIBRARY suitesparseconfig REQUIRED)
+  granlift_part(fluid DEPS granlift_theory granlift_io ${UMFPACK_LIBRARY} ${AMD_LIBRARY}
+                ${SSCONFIG_LIBRARY})
+  target_include_directories(granlift_fluid PUBLIC ${UMFPACK_INCLUDE_DIR})
+  set(GRANLIFT_FLUID_LIB granlift_fluid)
+endif()
+granlift_part(cli DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
+              granlift_control granlift_io granlift_measure granlift_cell granlift_stats
+              granlift_theory granlift_study ${GRANLIFT_FLUID_LIB} CLI11::CLI11)
+if(GRANLIFT_FLUID)
+  target_compile_definitions(granlift_cli PUBLIC GRANLIFT_HAVE_FLUID=1)
+endif()

@@ -1,0 +1,14 @@
+#pragma once
+// Each granlift subcommand lives in its own src/cli/<name>.cpp and adds
+// itself to the application here. A command's callback sets `exit_code`.
+#include <CLI/CLI.hpp>
+
+namespace granlift::cli {
+
+struct CommandContext {
+  int exit_code = 0;
+};
+
+void add_collide_command(CLI::App& app, CommandContext& ctx);
+
+}  // namespace granlift::cli

@@ -1,0 +1,33 @@
+// granlift: DEM lift and drag on an intruder in granular shear flow.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"granlift " GRANLIFT_VERSION
+               ": lift and drag on an intruder sphere in granular shear flow "
+               "(DEM, statistics, theory, fluid analogue)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", GRANLIFT_VERSION);
+  granlift::cli::CommandContext ctx;
+  granlift::cli::add_collide_command(app, ctx);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // Bad command line: say which flag and what is wrong, exit 2.
+    std::cerr << "granlift: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "granlift: error: " << e.what() << "\n";
+    return ctx.exit_code != 0 ? ctx.exit_code : 1;
+  }
+  return ctx.exit_code;
+}
