@@ -1,0 +1,55 @@
+#pragma once
+// The fast contact-force driver: loops over the Verlet list, calls the
+// contact law for each pair, accumulates forces and torques. OpenMP threads
+// take contiguous blocks of particles and accumulate into private buffers
+// that are summed in a fixed order, so a run is bitwise reproducible for a
+// given thread count.
+#include <cstdint>
+#include <vector>
+
+#include "contact/hertz_mindlin.hpp"
+#include "contact/material.hpp"
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "neighbor/verlet_list.hpp"
+
+namespace granlift::contact {
+
+// One contact on an intruder, for surface-stress maps and diagnostics.
+struct IntruderContact {
+  std::uint32_t intruder_tag, partner_tag;
+  double nx, ny, nz;  // unit normal from the partner to the intruder centre (en)
+  double fx, fy, fz;  // force on the intruder from this contact, N
+  double fn;          // normal force magnitude (signed), N
+  double overlap;     // m
+  double ft_spring;   // tangential spring force magnitude after the Coulomb limit, N
+};
+
+class ContactForces {
+ public:
+  // Adds contact forces and torques to p.f*, p.t*. Intruder contacts are
+  // appended to `contacts` if it is not null.
+  void compute(Particles& p, const Box& box, neighbor::VerletList& list,
+               const MaterialTable& materials, double dt,
+               std::vector<IntruderContact>* contacts = nullptr);
+
+ private:
+  std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle (f, t)
+};
+
+// The plain O(N^2) reference: every pair, by tag, with its own history map.
+// Slow, obvious and trusted; the fast path is tested against it.
+class ReferenceForces {
+ public:
+  void compute(Particles& p, const Box& box, const MaterialTable& materials, double dt);
+  std::size_t contacts() const;
+
+ private:
+  struct Key {
+    std::uint32_t a, b;
+    bool operator<(const Key& o) const { return a != o.a ? a < o.a : b < o.b; }
+  };
+  std::vector<std::pair<Key, std::array<double, 3>>> history_;  // sorted by key
+};
+
+}  // namespace granlift::contact

@@ -1,0 +1,36 @@
+#pragma once
+// The simulation box: periodic or bounded per axis. Bounded axes have no
+// walls of their own: confinement comes from particles (e.g. the shear
+// cell's rough walls).
+#include <array>
+#include <cmath>
+
+namespace granlift {
+
+struct Box {
+  std::array<double, 3> lo{0.0, 0.0, 0.0};
+  std::array<double, 3> hi{1.0, 1.0, 1.0};
+  std::array<bool, 3> periodic{true, true, false};
+
+  double length(int axis) const { return hi[axis] - lo[axis]; }
+
+  // Minimum-image separation along a periodic axis; identity otherwise.
+  // Valid for |d| < 1.5 L, which holds because positions are re-wrapped at
+  // every neighbour-list build.
+  double minimum_image(double d, int axis) const {
+    if (!periodic[axis]) return d;
+    const double L = length(axis);
+    return d - L * std::nearbyint(d / L);
+  }
+
+  // Maps a coordinate into [lo, hi) along a periodic axis.
+  double wrap(double c, int axis) const {
+    if (!periodic[axis]) return c;
+    const double L = length(axis);
+    double w = c - L * std::floor((c - lo[axis]) / L);
+    if (w >= hi[axis]) w -= L;  // guard round-off at the upper edge
+    return w;
+  }
+};
+
+}  // namespace granlift

@@ -1,0 +1,332 @@
+#include "neighbor/verlet_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace granlift::neighbor {
+
+namespace {
+
+bool is_tracked(const Particles& p, std::size_t i) {
+  return p.kind[i] == static_cast<std::uint8_t>(Kind::Intruder);
+}
+
+// Uniform cell grid over the box (periodic axes) or the particles' extent
+// (bounded axes), with cells at least `min_cell` wide.
+struct CellGrid {
+  int n[3] = {1, 1, 1};
+  double lo[3] = {0, 0, 0};
+  double width[3] = {1, 1, 1};
+  bool periodic[3] = {false, false, false};
+
+  void setup(const Particles& p, const Box& box, double min_cell) {
+    for (int a = 0; a < 3; ++a) {
+      periodic[a] = box.periodic[a];
+      double lo_a, span;
+      if (periodic[a]) {
+        lo_a = box.lo[a];
+        span = box.length(a);
+      } else {
+        const auto& c = a == 0 ? p.x : a == 1 ? p.y : p.z;
+        double mn = std::numeric_limits<double>::max(), mx = -mn;
+        for (double v : c) { mn = std::min(mn, v); mx = std::max(mx, v); }
+        if (c.empty()) { mn = 0.0; mx = 1.0; }
+        span = (mx - mn) * (1.0 + 1e-9) + 1e-12;
+        lo_a = mn - 1e-12;
+      }
+      n[a] = std::max(1, static_cast<int>(std::floor(span / min_cell)));
+      // Keep the grid modest for very dilute bounded systems.
+      n[a] = std::min(n[a], 1 << 10);
+      lo[a] = lo_a;
+      width[a] = span / n[a];
+    }
+  }
+  std::size_t count() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+  int coord(double v, int a) const {
+    int c = static_cast<int>(std::floor((v - lo[a]) / width[a]));
+    return std::clamp(c, 0, n[a] - 1);
+  }
+  std::size_t index(int cx, int cy, int cz) const {
+    return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx;
+  }
+  // Cells within `reach` cells of (cx, cy, cz), each once (periodic images
+  // of small grids would otherwise repeat cells).
+  void stencil(int cx, int cy, int cz, int reach, std::vector<std::size_t>& out) const {
+    out.clear();
+    int r[3] = {reach, reach, reach};
+    for (int a = 0; a < 3; ++a)
+      if (periodic[a] && 2 * r[a] + 1 > n[a]) r[a] = (n[a] - 1) / 2 + ((n[a] - 1) % 2);
+    const int c[3] = {cx, cy, cz};
+    for (int dz = -r[2]; dz <= r[2]; ++dz)
+      for (int dy = -r[1]; dy <= r[1]; ++dy)
+        for (int dx = -r[0]; dx <= r[0]; ++dx) {
+          int q[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          bool ok = true;
+          for (int a = 0; a < 3; ++a) {
+            if (periodic[a]) q[a] = ((q[a] % n[a]) + n[a]) % n[a];
+            else if (q[a] < 0 || q[a] >= n[a]) ok = false;
+          }
+          if (ok) out.push_back(index(q[0], q[1], q[2]));
+        }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+};
+
+struct HistoryBuckets {
+  // Per particle (new index): partner tags and xi seen from that particle.
+  std::vector<std::uint32_t> start, partner_tag;
+  std::vector<double> xi;
+  void fill(std::size_t n, const std::vector<VerletList::HistoryEntry>& h,
+            const std::vector<std::uint32_t>& index_of_tag) {
+    start.assign(n + 1, 0);
+    for (const auto& e : h) {
+      ++start[index_of_tag[e.tag_i] + 1];
+      ++start[index_of_tag[e.tag_j] + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    partner_tag.resize(start[n]);
+    xi.resize(3 * start[n]);
+    std::vector<std::uint32_t> fillp(start.begin(), start.end() - 1);
+    for (const auto& e : h) {
+      // xi_ji = -xi_ij exactly: the law is antisymmetric under i <-> j.
+      std::uint32_t a = fillp[index_of_tag[e.tag_i]]++;
+      partner_tag[a] = e.tag_j;
+      for (int k = 0; k < 3; ++k) xi[3 * a + k] = e.xi[k];
+      std::uint32_t b = fillp[index_of_tag[e.tag_j]]++;
+      partner_tag[b] = e.tag_i;
+      for (int k = 0; k < 3; ++k) xi[3 * b + k] = -e.xi[k];
+    }
+  }
+  bool find(std::uint32_t i, std::uint32_t tag_j, double* out) const {
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
+      if (partner_tag[k] == tag_j) {
+        out[0] = xi[3 * k]; out[1] = xi[3 * k + 1]; out[2] = xi[3 * k + 2];
+        return true;
+      }
+    return false;
+  }
+};
+
+std::vector<std::uint32_t> make_index_of_tag(const Particles& p) {
+  std::uint32_t mx = 0;
+  for (auto t : p.tag) mx = std::max(mx, t);
+  std::vector<std::uint32_t> idx(p.size() ? mx + 1 : 0, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t i = 0; i < p.size(); ++i) idx[p.tag[i]] = static_cast<std::uint32_t>(i);
+  return idx;
+}
+
+}  // namespace
+
+std::vector<VerletList::HistoryEntry> VerletList::export_history(const Particles& p) const {
+  std::vector<HistoryEntry> h;
+  if (first.size() == p.size() + 1) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+        const double* s = &history[3 * k];
+        if (s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0)
+          h.push_back({p.tag[i], p.tag[partner[k]], {s[0], s[1], s[2]}});
+      }
+  }
+  for (std::size_t k = 0; k < tracked_i.size(); ++k) {
+    const double* s = &tracked_history[3 * k];
+    if (s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0)
+      h.push_back({p.tag[tracked_i[k]], p.tag[tracked_j[k]], {s[0], s[1], s[2]}});
+  }
+  return h;
+}
+
+void VerletList::import_history(const Particles& p, const std::vector<HistoryEntry>& h) {
+  const auto index_of_tag = make_index_of_tag(p);
+  HistoryBuckets buckets;
+  buckets.fill(p.size(), h, index_of_tag);
+  for (std::size_t i = 0; i + 1 < first.size(); ++i)
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k)
+      buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
+  for (std::size_t k = 0; k < tracked_i.size(); ++k)
+    buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
+}
+
+bool VerletList::build(Particles& p, const Box& box, double time) {
+  const std::size_t n = p.size();
+  // 1. Keep the contact history by particle identity.
+  std::vector<HistoryEntry> saved = export_history(p);
+
+  // 2. Wrap into the periodic box.
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] = box.wrap(p.x[i], 0);
+    p.y[i] = box.wrap(p.y[i], 1);
+    p.z[i] = box.wrap(p.z[i], 2);
+  }
+
+  // 3. Cell grid sized by the largest bulk (non-intruder) particle.
+  double rmax_bulk = 0.0, rmax_all = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax_all = std::max(rmax_all, p.radius[i]);
+    if (!is_tracked(p, i)) rmax_bulk = std::max(rmax_bulk, p.radius[i]);
+  }
+  const double skin = settings_.skin;
+  const double bulk_cut = 2.0 * rmax_bulk + skin;
+  std::size_t ntracked = 0;
+  for (std::size_t i = 0; i < n; ++i) ntracked += is_tracked(p, i);
+  max_pair_cutoff_ = (ntracked > 1 ? 2.0 * rmax_all : rmax_all + rmax_bulk) + skin;
+  for (int a = 0; a < 2; ++a)
+    if (box.periodic[a] && box.length(a) < 2.0 * (rmax_all + rmax_bulk + skin))
+      throw std::invalid_argument(
+          "neighbour list: periodic box length must exceed twice the largest pair cut-off "
+          "(minimum image would be ambiguous)");
+  CellGrid grid;
+  grid.setup(p, box, std::max(bulk_cut, 1e-12));
+
+  std::vector<std::uint32_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of[i] = static_cast<std::uint32_t>(
+        grid.index(grid.coord(p.x[i], 0), grid.coord(p.y[i], 1), grid.coord(p.z[i], 2)));
+  const std::size_t ncell = grid.count();
+  std::vector<std::uint32_t> cell_start(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint32_t> fillp(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fillp[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  bool permuted = false;
+  if (settings_.spatial_sort) {
+    // 4. Spatial sort: particles of a cell become contiguous in memory.
+    for (std::size_t k = 0; k < n && !permuted; ++k) permuted = order[k] != k;
+    if (permuted) {
+      p.permute(order);
+      for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+    }
+  }
+  // cell contents: order[cell_start[c] .. cell_start[c+1])
+
+  const auto index_of_tag = make_index_of_tag(p);
+  HistoryBuckets buckets;
+  buckets.fill(n, saved, index_of_tag);
+
+  // 5. Bulk half list, i < j, neither an intruder, not both prescribed.
+  const int nthreads = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> part_partner(nthreads);
+  std::vector<std::uint32_t> count(n, 0);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const int T = omp_get_num_threads();
+    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+    auto& out = part_partner[t];
+    out.clear();
+    std::vector<std::size_t> cells;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (is_tracked(p, i)) continue;
+      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+      const bool frozen_i = p.inv_mass_contact[i] == 0.0;
+      grid.stencil(grid.coord(xi, 0), grid.coord(yi, 1), grid.coord(zi, 2), 1, cells);
+      const std::size_t before = out.size();
+      for (std::size_t c : cells)
+        for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+          const std::uint32_t j = order[k];
+          if (j <= i || is_tracked(p, j)) continue;
+          if (frozen_i && p.inv_mass_contact[j] == 0.0) continue;
+          const double dx = box.minimum_image(xi - p.x[j], 0);
+          const double dy = box.minimum_image(yi - p.y[j], 1);
+          const double dz = box.minimum_image(zi - p.z[j], 2);
+          const double cut = ri + p.radius[j] + skin;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
+        }
+      // Ascending partner order: deterministic and cache-friendly.
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
+      count[i] = static_cast<std::uint32_t>(out.size() - before);
+    }
+  }
+  first.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] = first[i] + count[i];
+  partner.clear();
+  partner.reserve(first[n]);
+  for (auto& v : part_partner) partner.insert(partner.end(), v.begin(), v.end());
+  history.assign(3 * partner.size(), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k)
+      buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
+
+  // 6. Intruder pairs, searched over a stencil wide enough for its radius.
+  tracked_i.clear();
+  tracked_j.clear();
+  std::vector<std::size_t> cells;
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!is_tracked(p, t)) continue;
+    const double rt = p.radius[t];
+    const double reach_len = rt + rmax_all + skin;
+    int reach = 1;
+    for (int a = 0; a < 3; ++a)
+      reach = std::max(reach, static_cast<int>(std::ceil(reach_len / grid.width[a])));
+    grid.stencil(grid.coord(p.x[t], 0), grid.coord(p.y[t], 1), grid.coord(p.z[t], 2), reach, cells);
+    std::vector<std::uint32_t> found;
+    for (std::size_t c : cells)
+      for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+        const std::uint32_t j = order[k];
+        if (j == t || (is_tracked(p, j) && j < t)) continue;
+        if (p.inv_mass_contact[t] == 0.0 && p.inv_mass_contact[j] == 0.0) continue;
+        const double dx = box.minimum_image(p.x[t] - p.x[j], 0);
+        const double dy = box.minimum_image(p.y[t] - p.y[j], 1);
+        const double dz = box.minimum_image(p.z[t] - p.z[j], 2);
+        const double cut = rt + p.radius[j] + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut) found.push_back(j);
+      }
+    std::sort(found.begin(), found.end());
+    for (auto j : found) {
+      tracked_i.push_back(static_cast<std::uint32_t>(t));
+      tracked_j.push_back(j);
+    }
+  }
+  tracked_history.assign(3 * tracked_i.size(), 0.0);
+  for (std::size_t k = 0; k < tracked_i.size(); ++k)
+    buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
+
+  // 7. Reference positions for the rebuild criterion.
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  build_time_ = time;
+  ++builds_;
+  return permuted;
+}
+
+bool VerletList::needs_rebuild(const Particles& p, double time) const {
+  const std::size_t n = p.size();
+  if (x0_.size() != n) return true;
+  const double g = settings_.affine_shear_rate;
+  const double dt = time - build_time_;
+  // The two largest displacements relative to the streaming flow bound the
+  // relative displacement of any pair (M1 + M2); the streaming velocity
+  // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).
+  double m1 = 0.0, m2 = 0.0;  // squared
+#pragma omp parallel
+  {
+    double a1 = 0.0, a2 = 0.0;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = p.x[i] - x0_[i] - g * z0_[i] * dt;
+      const double dy = p.y[i] - y0_[i];
+      const double dz = p.z[i] - z0_[i];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > a1) { a2 = a1; a1 = d2; }
+      else if (d2 > a2) a2 = d2;
+    }
+#pragma omp critical
+    {
+      if (a1 > m1) { m2 = std::max(m1, a2); m1 = a1; }
+      else m2 = std::max(m2, a1);
+    }
+  }
+  const double M = std::sqrt(m1) + std::sqrt(m2);
+  return M + std::abs(g) * dt * (max_pair_cutoff_ + M) >= settings_.skin;
+}
+
+}  // namespace granlift::neighbor
