@@ -42,21 +42,37 @@ def ratio_with_error(a, sa, b, sb):
     return r, err
 
 
-def parabolic_peak(x, y, half_width=2):
-    """(x_max, y_max) of the parabola least-squares fitted to the points
-    around the largest y (up to ``half_width`` on each side, at least 3
-    points). Falls back to the largest sample when the fit is not concave or
-    its vertex lies outside the fitted points."""
+def _weights(sigma, n):
+    """np.polyfit weights 1/sigma (i.e. 1/sigma^2 in chi^2), or None when
+    the standard errors are missing or not all positive."""
+    if sigma is None:
+        return None
+    s = np.asarray(sigma, float)
+    if len(s) != n or not np.all(np.isfinite(s)) or not np.all(s > 0):
+        return None
+    return 1.0 / s
+
+
+def parabolic_peak(x, y, sigma=None, half_width=2):
+    """(x_max, y_max) of the parabola least-squares fitted (weights 1/sigma^2)
+    to the point of largest y and ``half_width`` neighbours on each side in x
+    order, the window shifted (not shrunk) at the ends, as in the C++
+    stats::fit_parabola_peak_around_max. Falls back to the largest sample
+    when the fit is not concave or its vertex lies outside the window."""
     x, y = np.asarray(x, float), np.asarray(y, float)
     if len(x) == 0:
         return math.nan, math.nan
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    sig = None if sigma is None else np.asarray(sigma, float)[order]
     i = int(np.argmax(y))
-    lo, hi = max(0, i - half_width), min(len(x), i + half_width + 1)
-    if hi - lo < 3:
-        lo, hi = max(0, min(lo, len(x) - 3)), min(len(x), max(hi, 3))
+    n = min(len(x), 2 * half_width + 1)
+    lo = min(max(0, i - half_width), len(x) - n)
+    hi = lo + n
     xs, ys = x[lo:hi], y[lo:hi]
     if len(xs) >= 3 and np.ptp(xs) > 0:
-        a, b, c = np.polyfit(xs, ys, 2)
+        w = _weights(None if sig is None else sig[lo:hi], len(xs))
+        a, b, c = np.polyfit(xs, ys, 2, w=w)
         if a < 0:
             xv = -b / (2 * a)
             if xs.min() <= xv <= xs.max():
@@ -64,20 +80,27 @@ def parabolic_peak(x, y, half_width=2):
     return float(x[i]), float(y[i])
 
 
-def zero_crossing(x, y, half_width=2):
-    """Slip velocity where y changes sign from + to - beyond the maximum,
-    from a straight line least-squares fitted to up to ``half_width`` points
-    on each side of the crossing; nan when y never turns negative."""
+def zero_crossing(x, y, sigma=None, half_width=2):
+    """Slip velocity where y changes sign from + to - beyond its maximum,
+    from a straight line least-squares fitted (weights 1/sigma^2) to
+    ``half_width`` points on each side of the sign change; nan when y never
+    turns negative there. (The C++ stats::fit_zero_crossing_around_sign_change
+    takes the first sign change overall; starting at the maximum keeps
+    noise about F_L = 0 at u_s = 0 out.)"""
     x, y = np.asarray(x, float), np.asarray(y, float)
     if len(x) < 2:
         return math.nan
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    sig = None if sigma is None else np.asarray(sigma, float)[order]
     start = int(np.argmax(y))
     for j in range(start, len(x) - 1):
         if y[j] > 0 and y[j + 1] <= 0:
             lo, hi = max(0, j - half_width + 1), min(len(x), j + half_width + 1)
             xs, ys = x[lo:hi], y[lo:hi]
             if len(xs) >= 2 and np.ptp(xs) > 0:
-                m, q = np.polyfit(xs, ys, 1)
+                w = _weights(None if sig is None else sig[lo:hi], len(xs))
+                m, q = np.polyfit(xs, ys, 1, w=w)
                 if m < 0:
                     root = -q / m
                     if xs.min() <= root <= xs.max():

@@ -53,3 +53,63 @@ def finite_curve(curves, col):
 
 def panel_letter(ax, letter, x=-0.2, y=1.02):
     ax.text(x, y, "(%s)" % letter, transform=ax.transAxes, ha="left", va="bottom")
+
+
+def outside_legend(ax, title=r"$\{\dot\gamma_0,\ P_0,\ R\}$", **kw):
+    """Legend to the right of the axes (many data sets)."""
+    args = dict(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                fontsize=7, title=title, title_fontsize=7)
+    args.update(kw)
+    return ax.legend(**args)
+
+
+_CORNERS = {  # name -> (x0, y0) of a w x h box in axes fraction, legend loc
+    "upper right": lambda w, h, m: (1 - m - w, 1 - m - h),
+    "upper left": lambda w, h, m: (m, 1 - m - h),
+    "lower left": lambda w, h, m: (m, m),
+    "lower right": lambda w, h, m: (1 - m - w, m),
+}
+
+
+def _axes_fraction(ax, xs, ys):
+    ax.autoscale_view()
+    out = []
+    for lim, scale, v in ((ax.get_xlim(), ax.get_xscale(), xs),
+                          (ax.get_ylim(), ax.get_yscale(), ys)):
+        v = np.asarray(v, float)
+        lo, hi = lim
+        if scale == "log":
+            with np.errstate(divide="ignore", invalid="ignore"):
+                v, lo, hi = np.log10(v), np.log10(lo), np.log10(hi)
+        out.append((v - lo) / (hi - lo))
+    return out
+
+
+def corners_by_emptiness(ax, xs, ys, w, h, margin=0.03, exclude=()):
+    """Corner names ordered by how few of the points (xs, ys) a w x h box
+    (axes fraction) there would cover."""
+    fx, fy = _axes_fraction(ax, xs, ys)
+    ok = np.isfinite(fx) & np.isfinite(fy)
+    fx, fy = fx[ok], fy[ok]
+    pad = 0.03
+    ranked = []
+    for i, (name, at) in enumerate(_CORNERS.items()):
+        if name in exclude:
+            continue
+        x0, y0 = at(w, h, margin)
+        n = int(((fx > x0 - pad) & (fx < x0 + w + pad) &
+                 (fy > y0 - pad) & (fy < y0 + h + pad)).sum())
+        ranked.append((n, i, name))
+    return [name for _, _, name in sorted(ranked)]
+
+
+def place_inset(ax, xs, ys, w=0.38, h=0.36, margin=0.04, exclude=()):
+    """An inset axes in the corner of ``ax`` covering the fewest points;
+    returns (inset, corner name)."""
+    corner = corners_by_emptiness(ax, xs, ys, w, h, margin, exclude)[0]
+    x0, y0 = _CORNERS[corner](w, h, margin)
+    # Leave room for the inset's own tick labels on its left and bottom.
+    lx = 0.1 if corner.endswith("left") else 0.0
+    ly = 0.1 if corner.startswith("lower") else 0.0
+    ins = ax.inset_axes([x0 + lx, y0 + ly, w - lx, h - ly])
+    return ins, corner

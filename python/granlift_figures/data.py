@@ -249,10 +249,15 @@ class Study:
         self._fits = None
 
     # --- data sets ---
-    def sets(self, pred=None, need=("slip", "lift")):
+    def sets(self, pred=None, need=("slip", "lift"), nonneg=True):
+        """Data sets of the rows passing ``pred`` with finite ``need``
+        attributes; only u_s >= 0 unless ``nonneg`` is False (the paper shows
+        u_s < 0 only in figure 2, F_L being antisymmetric)."""
         groups = OrderedDict()
         for r in self.rows:
             if pred is not None and not pred(r):
+                continue
+            if nonneg and not r.slip >= 0:
                 continue
             if not all(math.isfinite(getattr(r, a)) for a in need):
                 continue
@@ -262,8 +267,9 @@ class Study:
     def fixed_nonrotating_sets(self):
         return self.sets(lambda r: r.motion == "fixed" and r.rotation == "none")
 
-    def base_set(self, motion="fixed", rotation="none", omega=None):
-        for s in self.sets(lambda r: r.motion == motion and r.rotation == rotation):
+    def base_set(self, motion="fixed", rotation="none", omega=None, nonneg=True):
+        for s in self.sets(lambda r: r.motion == motion and r.rotation == rotation,
+                           nonneg=nonneg):
             if s.is_base_flow() and (omega is None or
                                      abs(s.key.angular_velocity_scaled - omega) < 1e-9):
                 return s

@@ -3,7 +3,7 @@ import numpy as np
 
 from . import style
 from .analysis import drag_coefficient, ratio_with_error, reynolds, viscosity
-from .common import LABEL_USS, errorbars, new_figure
+from .common import LABEL_USS, errorbars, new_figure, outside_legend, place_inset
 from .registry import Skip, figure
 
 
@@ -62,9 +62,9 @@ def fig6(ctx):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(lo, hi)
-    ax.set_xlabel(r"$Re_\mathrm{i}=\rho d_\mathrm{i} u_\mathrm{s}/\eta$")
-    ax.set_ylabel(r"$C_\mathrm{D}=8|F_\mathrm{D}|/(\rho\pi d_\mathrm{i}^2u_\mathrm{s}^2)$")
-    ax.legend(loc="lower left", fontsize=6.5)
+    ax.set_xlabel(r"$Re_\mathrm{i}$")
+    ax.set_ylabel(r"$C_\mathrm{D}$")
+    outside_legend(ax)
     ctx.save(fig, "fig6_drag_coefficient")
 
 
@@ -76,12 +76,20 @@ def fig7(ctx):
                    "measure.drag.mean")
     fig, ax = new_figure(height=2.8)
     style.zero_line(ax)
-    ins = None
     small = [s.where(lambda r: r.slip_scaled < 0.3) for s in sets]
-    if any(len(s) for s in small):
-        ins = ax.inset_axes([0.55, 0.55, 0.41, 0.41])
-    else:
+    want_inset = any(len(s) for s in small)
+    if not want_inset:
         ctx.note("fig7: inset omitted, no points with u*_s < 0.3")
+    ins = None
+    px, py = [], []
+    for s in _ordered(sets):
+        r, e = ratio_with_error(s.col("lift"), s.col("lift_sem"), s.col("drag"),
+                                s.col("drag_sem"))
+        px.extend(s.col("slip_scaled"))
+        py.extend(r)
+    ax.plot(px, py, ls="none")  # sets the limits before the inset is placed
+    if want_inset:
+        ins, _ = place_inset(ax, px, py, w=0.45, h=0.45)
     for s in _ordered(sets):
         col, mk = style.set_style(s.key)
         r, e = ratio_with_error(s.col("lift"), s.col("lift_sem"), s.col("drag"),
@@ -94,7 +102,7 @@ def fig7(ctx):
                 errorbars(ins, x[m], r[m], e[m], col, mk, ms=3, elinewidth=0.5)
     ax.set_xlabel(LABEL_USS)
     ax.set_ylabel(r"$-F_\mathrm{L}/F_\mathrm{D}$")
-    ax.legend(loc="lower left", fontsize=6.5)
+    outside_legend(ax)
     if ins is not None:
         ins.set_xlim(0, 0.3)
         ins.tick_params(labelsize=6, pad=1.5)

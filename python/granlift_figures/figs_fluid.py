@@ -2,7 +2,7 @@
 import numpy as np
 
 from . import style
-from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, new_figure,
+from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, new_figure, outside_legend,
                      theory_curves, top_scaled_axis)
 from .registry import Skip, figure
 
@@ -60,5 +60,5 @@ def fig11c(ctx):
     ax.set_xlabel(LABEL_US)
     ax.set_ylabel(LABEL_FL)
     top_scaled_axis(ax, s.first.velocity_scale)
-    ax.legend(loc="lower left", fontsize=6.5)
+    outside_legend(ax, title=None)
     ctx.save(fig, "fig11c_modified_lift")

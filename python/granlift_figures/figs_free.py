@@ -76,11 +76,11 @@ def fig3(ctx):
         hi = max(max(us0 for us0, _, _ in in_a), max(zz.max() for _, _, zz in in_a))
         span = (hi - lo) or 1.0
         a.set_ylim(lo - 0.12 * span, hi + 0.12 * span)
-        a.legend(loc="upper left", fontsize=6.5)
     else:
         a.text(0.5, 0.5, r"no runs with $u^*_{\mathrm{s},0}\leq 3$",
                transform=a.transAxes, ha="center", color="0.5")
-    b.legend(loc="lower left", fontsize=6.5, ncol=2)
+    b.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7,
+             borderaxespad=0.0)
     fig.subplots_adjust(wspace=0.28)
     if any(math.isnan(x[0]) for x in tracks):
         ctx.note("fig3: some cases have no slip velocity")

@@ -5,16 +5,16 @@ import numpy as np
 
 from . import style
 from .analysis import parabolic_peak, zero_crossing
-from .common import (LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS, errorbars,
-                     finite_curve, new_figure, panel_letter, theory_curves,
-                     top_scaled_axis)
+from .common import (LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS,
+                     errorbars, finite_curve, new_figure,
+                     panel_letter, place_inset, theory_curves, top_scaled_axis)
 from .registry import Skip, figure
 
 BASE_TXT = "R=3, P0=1000 Pa, gamma0=5 1/s"
 
 
 def _base_or_skip(ctx, fig, what="fixed, non-rotating"):
-    s = ctx.study.base_set()
+    s = ctx.study.base_set(nonneg=False)
     if s is None or len(s) == 0:
         raise Skip("no rows with %s intruder and %s (case.intruder.motion=fixed, "
                    "case.intruder.rotation=none)" % (what, BASE_TXT))
@@ -118,7 +118,7 @@ def fig4(ctx):
 
 def _set_fit(ctx, s):
     """(F_L,max, u_s at F_L = 0, source) of a data set."""
-    u, F = s.col("slip"), s.col("lift")
+    u, F, e = s.col("slip"), s.col("lift"), s.col("lift_sem")
     pos = u > 0
     fm = math.nan
     uz = math.nan
@@ -127,9 +127,9 @@ def _set_fit(ctx, s):
     if fit:
         fm, uz, src = fit["lift_max"], fit["slip_zero"], "fits.csv"
     if not math.isfinite(fm) and pos.sum() >= 1:
-        fm = parabolic_peak(u[pos], F[pos])[1]
+        fm = parabolic_peak(u[pos], F[pos], e[pos])[1]
     if not math.isfinite(uz) and pos.sum() >= 2:
-        uz = zero_crossing(u[pos], F[pos])
+        uz = zero_crossing(u[pos], F[pos], e[pos])
     return fm, uz, src
 
 
@@ -144,6 +144,7 @@ def fig5(ctx):
     ordered = sorted(sets, key=lambda s: (not s.is_base_flow(), s.key.shear_rate,
                                           s.key.pressure, s.key.size_ratio))
     inset_pts = []
+    bx, by = [], []
     srcs = set()
     for s in ordered:
         col, mk = style.set_style(s.key)
@@ -159,22 +160,27 @@ def fig5(ctx):
         srcs.add(src)
         errorbars(b, s.col("slip") / uz, s.col("lift") / fm, s.col("lift_sem") / fm,
                   col, mk, label=lab)
+        bx.extend(s.col("slip") / uz)
+        by.extend(s.col("lift") / fm)
         inset_pts.append((s.first.inertial_number, uz / s.first.velocity_scale, col, mk))
     a.set_xlabel(LABEL_USS)
     a.set_ylabel(LABEL_FLS)
-    a.legend(loc="upper right", fontsize=6.5, ncol=1)
+    handles, labels = a.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=min(5, len(labels)),
+               bbox_to_anchor=(0.5, 0.0), fontsize=7, columnspacing=1.2,
+               title=r"$\{\dot\gamma_0,\ P_0,\ R\}$", title_fontsize=7)
     panel_letter(a, "a", x=-0.16)
     b.set_xlabel(r"$u_\mathrm{s}/u_{\mathrm{s},F_\mathrm{L}=0}$")
     b.set_ylabel(r"$F_\mathrm{L}/F_\mathrm{L,max}$")
     panel_letter(b, "b", x=-0.16)
     if inset_pts:
         ctx.note("fig5b: F_L,max and u_s,F_L=0 from %s" % " and ".join(sorted(srcs)))
-        ins = b.inset_axes([0.1, 0.1, 0.36, 0.36])
+        ins, _ = place_inset(b, bx, by, w=0.4, h=0.4)
         for I, us0, col, mk in inset_pts:
             ins.plot([I], [us0], color=col, marker=mk, mfc="white", mec=col,
                      ls="none", ms=3.5, mew=0.8)
         ins.set_xlabel(r"$I$", fontsize=7, labelpad=1)
-        ins.set_ylabel(r"$u^*_{\mathrm{s},F_\mathrm{L}=0}$", fontsize=7, labelpad=1)
+        ins.set_ylabel(r"$u^*_{\mathrm{s},F_\mathrm{L}=0}$", fontsize=7, labelpad=2)
         ins.tick_params(labelsize=6, pad=1.5)
         ins.margins(0.15)
     else:
@@ -199,13 +205,15 @@ def fig12a(ctx):
             -s.key.angular_velocity_scaled
     fig, ax = new_figure(height=2.8)
     style.zero_line(ax)
+    px, py = [], []
     for s in sorted(sets, key=order):
         col, mk, lab = style.rotation_style(s.key)
         errorbars(ax, s.col("slip_scaled"), s.col("lift_scaled"),
                   s.col("lift_scaled_sem"), col, mk, label=lab, lw=0.6, ls="-")
+        px.extend(s.col("slip_scaled"))
+        py.extend(s.col("lift_scaled"))
     ax.set_xlabel(LABEL_USS)
     ax.set_ylabel(LABEL_FLS)
-    ax.legend(loc="lower left")
     free = [s for s in sets if s.key.rotation == "free"]
     if free:
         s = free[0].finite("slip_scaled")
@@ -214,18 +222,20 @@ def fig12a(ctx):
         g = s.col("shear_rate")
         ok = np.isfinite(w)
         if ok.any():
-            ins = ax.inset_axes([0.6, 0.58, 0.36, 0.36])
+            ins, _ = place_inset(ax, px, py, w=0.4, h=0.38)
             ins.axhline(0, color="0.6", lw=0.4)
             ins.errorbar(s.col("slip_scaled")[ok], (w / g)[ok], yerr=(we / g)[ok],
                          **dict(style.data_kwargs(style.GREEN, "D"), ms=3, lw=0.5,
                                 ls="-"))
             ins.set_xlabel(LABEL_USS, fontsize=7, labelpad=1)
-            ins.set_ylabel(r"$\omega^*=\omega/\dot\gamma_0$", fontsize=7, labelpad=1)
+            ins.set_ylabel(r"$\omega^*$", fontsize=7, labelpad=1)
             ins.tick_params(labelsize=6, pad=1.5)
         else:
             ctx.note("fig12a: inset omitted, no measure.angular_velocity.mean values")
     else:
         ctx.note("fig12a: inset omitted, no freely rotating set")
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=2,
+              borderaxespad=0.0, columnspacing=1.5)
     ctx.save(fig, "fig12a_rotation")
 
 

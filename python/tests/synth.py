@@ -118,7 +118,7 @@ class Builder:
             t = i * dt
             phase = "pressure" if t < 2 else ("settle" if t < 4 else "measure")
             s = max(0.0, t - 4.0)
-            if uss <= 3.0:
+            if uss <= 3.0 + 1e-9:
                 lag = 0.5 if uss >= 2.99 else 0.0
                 s2 = max(0.0, s - lag)
                 zs = uss * (1 - math.exp(-s2 / 0.8))
@@ -149,7 +149,7 @@ class Builder:
 
 def full_study(outdir, fluid=True):
     b = Builder()
-    uss_list = [0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+    uss_list = [0.0, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
     sets = [dict()]
     sets += [dict(flow__shear_rate=g) for g in (2.5, 10.0)]
     sets += [dict(flow__pressure=p) for p in (250.0, 500.0, 2000.0)]

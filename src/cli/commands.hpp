@@ -10,5 +10,6 @@ struct CommandContext {
 };
 
 void add_collide_command(CLI::App& app, CommandContext& ctx);
+void add_figures_command(CLI::App&, CommandContext&);
 
 }  // namespace granlift::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", GRANLIFT_VERSION);
   granlift::cli::CommandContext ctx;
   granlift::cli::add_collide_command(app, ctx);
+  granlift::cli::add_figures_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

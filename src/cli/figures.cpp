@@ -1,0 +1,188 @@
+// `granlift figures DIR`: the paper's figures (PNG/PDF) from a study
+// directory, drawn by the python package in python/ (numpy + matplotlib).
+// This command finds the script and a python3 that has matplotlib, passes
+// its own executable (for `granlift theory` curves) and returns the script's
+// exit status: 0 written/skipped, 1 a figure failed, 2 bad input.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+
+#ifndef GRANLIFT_SOURCE_DIR
+#define GRANLIFT_SOURCE_DIR "."
+#endif
+
+extern char** environ;
+
+namespace granlift::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FiguresOptions {
+  std::string dir;
+  std::string out;
+  std::string formats = "png,pdf";
+  std::string only;
+};
+
+constexpr const char* kFormats[] = {"png", "pdf", "svg"};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    if (b != std::string::npos) out.push_back(item.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+CLI::Validator format_list_check() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const auto items = split_list(s);
+        if (items.empty()) return "empty list: give one or more of png, pdf, svg";
+        for (const auto& f : items) {
+          bool ok = false;
+          for (const char* k : kFormats) ok = ok || f == k;
+          if (!ok) return "'" + f + "' is not a figure format: use png, pdf or svg (comma-separated)";
+        }
+        return {};
+      },
+      "LIST of png,pdf,svg");
+}
+
+// Runs argv; returns the exit status (128 + signal if killed, -1 if it could
+// not start). `quiet` sends the child's output to /dev/null.
+int run_process(const std::vector<std::string>& args, bool quiet) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// A python3 that imports matplotlib and numpy: $GRANLIFT_PYTHON if set,
+// else /usr/bin/python3 (Debian's, with python3-matplotlib), else python3
+// on PATH (which may be a pyenv shim without matplotlib).
+std::string find_python(std::string& tried) {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("GRANLIFT_PYTHON"); env && *env) {
+    candidates.push_back(env);
+  } else {
+    candidates = {"/usr/bin/python3", "python3"};
+  }
+  for (const auto& py : candidates) {
+    tried += (tried.empty() ? "" : ", ") + py;
+    if (run_process({py, "-c", "import matplotlib, numpy"}, true) == 0) return py;
+  }
+  return {};
+}
+
+std::string self_executable() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string{} : p.string();
+}
+
+fs::path python_dir() {
+  if (const char* env = std::getenv("GRANLIFT_PYTHON_DIR"); env && *env) return fs::path(env);
+  return fs::path(GRANLIFT_SOURCE_DIR) / "python";
+}
+
+int run_figures(const FiguresOptions& o) {
+  const fs::path dir(o.dir);
+  if (!fs::is_directory(dir)) {
+    std::cerr << "granlift figures: error: DIR " << o.dir << " is not a directory\n";
+    return 2;
+  }
+  if (!fs::is_regular_file(dir / "results.csv")) {
+    std::cerr << "granlift figures: error: no results table: " << (dir / "results.csv").string()
+              << " does not exist (run the study first, or give the study directory)\n";
+    return 2;
+  }
+  const fs::path script = python_dir() / "make_figures.py";
+  if (!fs::is_regular_file(script)) {
+    std::cerr << "granlift figures: error: plotting script not found: " << script.string()
+              << " (set GRANLIFT_PYTHON_DIR to the granlift python/ folder)\n";
+    return 1;
+  }
+  std::string tried;
+  const std::string py = find_python(tried);
+  if (py.empty()) {
+    std::cerr << "granlift figures: error: no python3 with matplotlib and numpy (tried " << tried
+              << "); install them: apt-get install python3-matplotlib python3-numpy"
+              << " (or set GRANLIFT_PYTHON to such an interpreter)\n";
+    return 1;
+  }
+  std::vector<std::string> args = {py, "-u", script.string(), o.dir, "--format", o.formats};
+  if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  if (!o.only.empty()) args.insert(args.end(), {"--only", o.only});
+  if (const auto self = self_executable(); !self.empty()) {
+    args.insert(args.end(), {"--granlift", self});
+  }
+  ::setenv("MPLBACKEND", "Agg", 1);
+  std::cout.flush();
+  const int rc = run_process(args, false);
+  if (rc < 0) {
+    std::cerr << "granlift figures: error: could not run " << py << ": " << std::strerror(errno)
+              << "\n";
+    return 1;
+  }
+  return rc;
+}
+
+}  // namespace
+
+void add_figures_command(CLI::App& app, CommandContext& ctx) {
+  auto o = std::make_shared<FiguresOptions>();
+  auto* cmd = app.add_subcommand(
+      "figures",
+      "Draw the paper's figures (PNG/PDF) from a study directory's results.csv, time series "
+      "and fluid results; prints which figures it wrote and which it skipped, and why");
+  cmd->add_option("DIR", o->dir, "study directory holding results.csv")->required();
+  cmd->add_option("--out", o->out, "folder for the figure files (default DIR/figures)");
+  cmd->add_option("--format", o->formats, "comma-separated formats: png, pdf, svg")
+      ->check(format_list_check())
+      ->capture_default_str();
+  cmd->add_option("--only", o->only,
+                  "comma-separated figure names (fig2,fig3,fig4,fig5,fig6,fig7,fig11c,fig12a,figA1)");
+  cmd->footer(
+      "Python: $GRANLIFT_PYTHON or /usr/bin/python3 (needs python3-matplotlib, python3-numpy).\n"
+      "Script: $GRANLIFT_PYTHON_DIR or the source tree's python/. See docs/figures.md.");
+  cmd->callback([o, &ctx]() { ctx.exit_code = run_figures(*o); });
+}
+
+}  // namespace granlift::cli
