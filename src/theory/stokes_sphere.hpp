@@ -1,0 +1,101 @@
+#pragma once
+// Stokes flow past a fixed, non-rotating sphere in the linear shear
+// u_inf = (gamma0 z - u_s) e_x (physics-methods §5, verified symbolically):
+// the exact field, the surface pressure and traction, and the lift/drag/
+// torque integrals the paper's fluid comparison uses (Sec. 3.3-3.4:
+// leading-hemisphere and (P>0, tau=0) modifications, Camassa's blocking
+// transition, free rotation omega = gamma0/2).
+//
+// The functions here are meant to be used as a test oracle by the fluid
+// solver too: at Re_s <= 0.07 (paper Appendix C) its surface tractions
+// should approach these.
+//
+// Frame: sphere centre at the origin, x streamwise, z lift (gradient)
+// direction, y spanwise; n is the outward unit normal.
+#include <array>
+#include <cstddef>
+#include <functional>
+
+namespace granlift::theory {
+
+using Vec3 = std::array<double, 3>;
+
+struct StokesShearFlow {
+  double viscosity = 0.0;      // eta (mu in §5), Pa s
+  double radius = 0.0;         // a, m
+  double shear_rate = 0.0;     // gamma0, 1/s
+  double slip_velocity = 0.0;  // u_s, m/s: far-field fluid velocity at z=0 is -u_s
+  double pressure = 0.0;       // P0, background pressure, Pa
+};
+// Throws std::invalid_argument naming the field (eta, a must be positive;
+// all finite).
+void validate(const StokesShearFlow& f);
+
+// Exact Stokes field (physics-methods §5, "Disturbance fields"), for any x
+// with |x| >= a (x relative to the sphere centre).
+Vec3 stokes_velocity(const StokesShearFlow& f, const Vec3& x);
+double stokes_pressure(const StokesShearFlow& f, const Vec3& x);
+
+// Stress state on the surface at outward normal n (normalised inside).
+struct SurfaceStress {
+  double pressure = 0.0;       // P = P0 + (3 eta u_s / 2a) n_x - 5 eta gamma n_x n_z
+  Vec3 traction{};             // t = sigma . n
+  double normal_stress = 0.0;  // t . n  (= -P: no viscous normal stress on a rigid wall)
+  Vec3 shear{};                // wall shear tau = t + P n  (tangential part of t)
+};
+SurfaceStress surface_stress(const StokesShearFlow& f, const Vec3& n);
+
+// The lift-direction (z) parts of the traction at n (§5):
+//   sigma_z = t_z = -P0 n_z + eta gamma n_x,  P_z = -P n_z,  tau_z = sigma_z - P_z.
+struct LiftComponents {
+  double sigma_z = 0.0, pressure_z = 0.0, shear_z = 0.0;
+};
+LiftComponents lift_components(const StokesShearFlow& f, const Vec3& n);
+
+// ---- Closed-form integrals (§5 "Integrals", §7) ----
+// Drag F_x = -6 pi eta a u_s (the pressure share is one third of it).
+double stokes_drag(const StokesShearFlow& f);
+// Torque T_y = 4 pi eta a^3 gamma0 on the non-rotating sphere.
+double stokes_torque(const StokesShearFlow& f);
+// Torque-free rotation rate about +y, omega = gamma0/2 (from
+// T = 8 pi eta a^3 (Omega - omega), Omega = gamma0/2).
+double free_rotation_rate(double shear_rate);
+// Slip at which the wall shear at the top point, eta (4 gamma - 3 u_s / 2a),
+// changes sign: u_s = 8 gamma a / 3 = 4 gamma d_i / 3 (Camassa et al. 2011,
+// the blocking -> no-blocking transition; paper Sec. 3.3).
+double blocking_slip_velocity(double shear_rate, double intruder_diameter);
+// Leading-hemisphere lift F_LH = int_{n_x>0} t_z dS = pi eta gamma a^2,
+// independent of u_s and P0 (paper Sec. 3.3 modification).
+double leading_hemisphere_lift(const StokesShearFlow& f);
+// The u_s -> infinity limit of the (P>0, tau=0) lift, 5 pi eta gamma a^2 / 4.
+double positive_pressure_lift_limit(const StokesShearFlow& f);
+
+// ---- Surface quadrature ----
+// Integral of g(n) over the sphere surface (area element a^2 dS_unit),
+// or over the leading hemisphere n_x > 0. Parametrised about the x axis as
+// n = (c, rho cos phi, rho sin phi), rho = sqrt(1-c^2), dS = a^2 dc dphi
+// (Archimedes), with composite Gauss–Legendre (8 points x `panels`) in c and
+// in phi; exact to round-off for polynomials in n of low degree.
+enum class SurfaceRegion { Whole, LeadingHemisphere };
+double integrate_surface(double radius, const std::function<double(const Vec3&)>& g,
+                         SurfaceRegion region = SurfaceRegion::Whole, std::size_t panels = 16);
+// Total force and torque (about the centre) of the traction field.
+struct ForceTorque {
+  Vec3 force{}, torque{};
+};
+ForceTorque integrate_traction(const StokesShearFlow& f,
+                               SurfaceRegion region = SurfaceRegion::Whole,
+                               std::size_t panels = 16);
+
+// The (P>0, tau=0) modification (paper Sec. 3.3, fig. 9c): only the
+// positive part of the pressure acts, and no shear,
+//   F = -int_{P>0} P n_z dS.
+// For each s the set {psi : P > 0} is found exactly (bracketed roots of the
+// trigonometric polynomial P, refined by bisection) and the psi integral is
+// done in closed form; the s integral is composite Gauss–Legendre with
+// `panels` panels. 0 at u_s = 0 when P0 > 2.5 eta gamma.
+double positive_pressure_lift(const StokesShearFlow& f, std::size_t panels = 400);
+// Minimum surface pressure (§5 quotes 28.5 Pa at u_s = 0 for the base case).
+double min_surface_pressure(const StokesShearFlow& f);
+
+}  // namespace granlift::theory
