@@ -69,7 +69,8 @@ KeyDef choice_key(std::string_view sec, std::string_view name, std::string_view 
   }
 
 const std::vector<KeyDef>& keys() {
-  // Built once per call site; cheap (a few dozen entries) and avoids a global.
+  // Immutable description of the layout (constant data, not state), built
+  // on first use.
   static const std::vector<KeyDef> k = [] {
     std::vector<KeyDef> v;
     v.push_back(GL_REAL(bed, diameter, bed, "m, mean bed particle diameter d"));
@@ -587,6 +588,12 @@ void validate_case(const CaseSpec& c) {
   } catch (const KeyError& err) {
     throw CaseError(err.message);
   }
+}
+
+std::vector<std::string> case_keys() {
+  std::vector<std::string> out;
+  for (const auto& k : keys()) out.push_back(k.full());
+  return out;
 }
 
 nlohmann::json case_to_json(const CaseSpec& c) {

@@ -106,6 +106,8 @@ void validate_case(const CaseSpec& c);
 // (sections -> keys); round-trips through parse_case.
 nlohmann::json case_to_json(const CaseSpec& c);
 std::string case_to_toml(const CaseSpec& c);
+// Every key of the layout as "section.key", in file order.
+std::vector<std::string> case_keys();
 // The inverse of case_to_json (the same checks and messages as a file; when
 // both slip forms are present, slip_velocity_scaled is the one used).
 CaseSpec case_from_json(const nlohmann::json& j, const std::string& source = "json");
