@@ -8,7 +8,8 @@ module just runs the command and parses its CSV:
     lift_leading_hemisphere,lift_positive_pressure,drag_stokes
 
 The CASE file is the case's own TOML in ``DIR/cases/<name>/`` when one is
-there, otherwise one written from the row's ``case.*`` columns.
+there, otherwise a minimal one written from the row: the theory needs only
+d, rho, R, P0 and gamma0 (every other key keeps its default).
 """
 import os
 import re
@@ -28,6 +29,24 @@ _BARE = re.compile(r"^(true|false)$")
 
 class TheoryUnavailable(Exception):
     pass
+
+
+# The case keys the fluid theory depends on (section, key, Row attribute).
+THEORY_KEYS = (("bed", "diameter", "d"), ("bed", "density", "rho"),
+               ("intruder", "size_ratio", "size_ratio"), ("flow", "pressure", "pressure"),
+               ("flow", "shear_rate", "shear_rate"))
+
+
+def theory_case_toml(row):
+    """Minimal TOML case for ``granlift theory``: the keys it depends on,
+    as floats."""
+    lines, last = [], None
+    for sec, key, attr in THEORY_KEYS:
+        if sec != last:
+            lines.append("%s[%s]" % ("\n" if last else "", sec))
+            last = sec
+        lines.append("%s = %r" % (key, float(getattr(row, attr))))
+    return "\n".join(lines) + "\n"
 
 
 def case_toml(row):
@@ -74,7 +93,7 @@ class TheoryProvider:
                 return p
         p = os.path.join(tmpdir, "case.toml")
         with open(p, "w") as f:
-            f.write(case_toml(row))
+            f.write(theory_case_toml(row))
         return p
 
     def curves(self, row, slips):
@@ -91,7 +110,9 @@ class TheoryProvider:
         slip_list = ",".join("%.10g" % s for s in slips)
         with tempfile.TemporaryDirectory(dir=self.workdir) as tmp:
             case = self._case_file(row, tmp)
-            cmd = [self.granlift, "theory", case, "--slip", slip_list]
+            # "--slip=LIST": a list starting with a negative number must not
+            # look like a flag.
+            cmd = [self.granlift, "theory", case, "--slip=" + slip_list]
             try:
                 proc = subprocess.run(cmd, capture_output=True, text=True,
                                       timeout=self.timeout)

@@ -201,20 +201,20 @@ FAKE_GRANLIFT = textwrap.dedent('''\
     """Stand-in for 'granlift theory CASE --slip LIST' (synthetic curves)."""
     import math, sys, tomllib
     args = sys.argv[1:]
-    if len(args) != 4 or args[0] != "theory" or args[2] != "--slip":
-        sys.stderr.write("fake granlift: usage: theory CASE --slip LIST\\n"); sys.exit(2)
+    if len(args) != 3 or args[0] != "theory" or not args[2].startswith("--slip="):
+        sys.stderr.write("fake granlift: usage: theory CASE --slip=LIST\\n"); sys.exit(2)
     with open(args[1], "rb") as f:
         c = tomllib.load(f)
     d = c["bed"]["diameter"]; rho = c["bed"]["density"]
     R = c["intruder"]["size_ratio"]; P0 = c["flow"]["pressure"]; g = c["flow"]["shear_rate"]
-    assert isinstance(c["intruder"]["motion"], str) and isinstance(c["run"]["seed"], int)
+    assert all(isinstance(v, float) for sec in c.values() for v in sec.values())
     di = R * d; a = di / 2
     I = g * d / math.sqrt(P0 / rho); mu = 0.36 + 0.55 / (0.73 / I + 1)
     eta = mu * P0 / g; nu = eta / (0.58 * rho)
     print("# fake theory")
     print("slip_velocity,slip_scaled,lift_saffman,lift_shi_rzehak,"
           "lift_leading_hemisphere,lift_positive_pressure,drag_stokes")
-    for s in args[3].split(","):
+    for s in args[2][len("--slip="):].split(","):
         u = float(s)
         saff = -6.46 * eta * a * a * u * math.sqrt(g / nu)
         eps = math.sqrt(g * nu) / abs(u) if u else 1e9

@@ -273,6 +273,16 @@ class Units(unittest.TestCase):
         self.assertAlmostEqual(c["material"]["youngs_modulus"], 5e7)
         self.assertNotIn("slip_velocity_scaled", c["flow"])  # empty value left out
 
+    def test_theory_case_toml_minimal_floats(self):
+        import tomllib
+        from granlift_figures.data import Row
+        from granlift_figures.theory import theory_case_toml
+        row = synth.Builder().add("x", flow__slip_velocity=0.1, bed__density=2500)
+        c = tomllib.loads(theory_case_toml(Row(row)))
+        self.assertEqual(c, {"bed": {"diameter": 0.005, "density": 2500.0},
+                             "intruder": {"size_ratio": 3.0},
+                             "flow": {"pressure": 1000.0, "shear_rate": 5.0}})
+
     def test_grouping(self):
         from granlift_figures.data import Study
         with tempfile.TemporaryDirectory() as d:
