@@ -99,12 +99,14 @@ void ReferenceForces::compute(Particles& p, const Box& box, const MaterialTable&
     for (std::size_t j = 0; j < n; ++j) {
       if (p.tag[i] >= p.tag[j]) continue;  // each pair once, i = lower tag
       if (p.inv_mass_contact[i] == 0.0 && p.inv_mass_contact[j] == 0.0) continue;
+      const PairState s = make_state(p, box, i, j);
+      const double reach = s.ri + s.rj;
+      if (s.dx * s.dx + s.dy * s.dy + s.dz * s.dz >= reach * reach) continue;  // history stays 0
       const Key key{p.tag[i], p.tag[j]};
       auto it = std::lower_bound(history_.begin(), history_.end(), key,
                                  [](const auto& e, const Key& k) { return e.first < k; });
       std::array<double, 3> xi{0.0, 0.0, 0.0};
       if (it != history_.end() && !(key < it->first) && !(it->first < key)) xi = it->second;
-      const PairState s = make_state(p, box, i, j);
       if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt, xi.data(), f))
         continue;
       p.fx[i] += f.fx; p.fy[i] += f.fy; p.fz[i] += f.fz;

@@ -1,5 +1,7 @@
 #include "integrate/binary_collision.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -29,6 +31,12 @@ CollisionResult simulate_collision(const CollisionSetup& s) {
   require(std::isfinite(s.spin), "spin must be finite (rad/s)");
   require(s.time_step >= 0, "time step must be >= 0 (s)");
 
+  // Two spheres: threads would only add synchronisation.
+  struct OneThread {
+    int saved = omp_get_max_threads();
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved); }
+  } one_thread;
   Simulation sim;
   contact::Material mat{s.youngs_modulus, s.poisson_ratio, s.restitution, s.friction};
   const auto m = sim.materials.add(mat);
