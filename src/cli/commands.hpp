@@ -11,5 +11,8 @@ struct CommandContext {
 
 void add_collide_command(CLI::App& app, CommandContext& ctx);
 void add_figures_command(CLI::App&, CommandContext&);
+void add_stats_command(CLI::App&, CommandContext&);
+void add_theory_command(CLI::App&, CommandContext&);
+void add_sweep_command(CLI::App&, CommandContext&);
 
 }  // namespace granlift::cli

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   granlift::cli::CommandContext ctx;
   granlift::cli::add_collide_command(app, ctx);
   granlift::cli::add_figures_command(app, ctx);
+  granlift::cli::add_stats_command(app, ctx);
+  granlift::cli::add_theory_command(app, ctx);
+  granlift::cli::add_sweep_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

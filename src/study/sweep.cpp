@@ -309,8 +309,8 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
 void print_dry_run(const Study& study, double rate, std::ostream& out) {
   out << fmt::format("# {} cases from {}{}\n", study.cases.size(), study.source.string(),
                      study.title.empty() ? "" : " (" + study.title + ")");
-  out << fmt::format("# cost at {:.3g} particle-steps/s per run; N = {} phi (V_box - V_i) / "
-                     "(pi <d^3>/6) + 2 l_x l_y / d^2 + 1\n",
+  out << fmt::format("# cost at {:.3g} particle-steps/s per run; N = phi (V_box - V_i) / "
+                     "(pi <d^3>/6) + 2 l_x l_y / d^2 + 1 with phi = {}\n",
                      rate, kPackingFraction);
   out << fmt::format("{:<64} {:>9} {:>9} {:>10} {:>12}  {}\n", "name", "particles", "steps",
                      "p-steps", "est. time", "groups: varied");

@@ -1,0 +1,80 @@
+// `granlift sweep STUDY.toml --out DIR`: expands a study into cases and runs
+// each as its own `granlift run` process (see docs/studies.md).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cli/commands.hpp"
+#include "study/study.hpp"
+#include "study/sweep.hpp"
+
+namespace granlift::cli {
+
+namespace {
+struct SweepArgs {
+  std::string study;
+  std::string out;
+  int jobs = 1;
+  bool dry_run = false;
+  bool gather_only = false;
+  double rate = study::kDefaultRate;
+};
+}  // namespace
+
+void add_sweep_command(CLI::App& app, CommandContext& ctx) {
+  auto a = std::make_shared<SweepArgs>();
+  auto* cmd = app.add_subcommand(
+      "sweep",
+      "Run a study: every case of STUDY.toml as a separate `granlift run` in DIR/cases/<name>/, "
+      "then gather DIR/results.csv");
+  cmd->add_option("study", a->study, "study file (TOML; see docs/studies.md)")->required();
+  cmd->add_option("--out", a->out, "output directory DIR (required unless --dry-run)");
+  cmd->add_option("--jobs", a->jobs, "cases run at once (each gets cores/jobs threads)")
+      ->check(CLI::Range(1, 4096).description("an integer in [1, 4096]"));
+  auto* dry = cmd->add_flag("--dry-run", a->dry_run,
+                            "list the cases with their estimated cost; run nothing");
+  auto* gat = cmd->add_flag("--gather-only", a->gather_only,
+                            "only (re)write DIR/results.csv from DIR/cases/*/summary.json");
+  dry->excludes(gat);
+  cmd->add_option("--rate", a->rate,
+                  "nominal speed for cost estimates, particle-steps/s per run (default 2e6)")
+      ->check(CLI::PositiveNumber.description("a number > 0"));
+  cmd->callback([a, &ctx]() {
+    if (a->out.empty() && !a->dry_run)
+      throw CLI::RequiredError("--out DIR is required (except with --dry-run)");
+    study::Study s;
+    try {
+      s = study::load_study(a->study);
+    } catch (const study::StudyError& e) {
+      std::cerr << "granlift sweep: error: " << e.what() << "\n";
+      ctx.exit_code = 2;  // bad input, like a bad flag
+      return;
+    }
+    if (a->dry_run) {
+      study::print_dry_run(s, a->rate, std::cout);
+      return;
+    }
+    try {
+      int failed = 0;
+      if (!a->gather_only) {
+        study::SweepOptions opt;
+        opt.out = a->out;
+        opt.jobs = a->jobs;
+        opt.rate = a->rate;
+        failed = static_cast<int>(study::run_sweep(s, opt, std::cerr).failed.size());
+      }
+      const auto g = study::gather(a->out, &s);
+      for (const auto& p : g.problems) std::cerr << "granlift sweep: warning: " << p << "\n";
+      std::cerr << fmt::format("[sweep] wrote {}/results.csv: {} rows, {} with results\n", a->out,
+                               g.rows, g.done);
+      ctx.exit_code = failed > 0 ? 1 : 0;
+    } catch (const study::StudyError& e) {
+      std::cerr << "granlift sweep: error: " << e.what() << "\n";
+      ctx.exit_code = 1;
+    }
+  });
+}
+
+}  // namespace granlift::cli
