@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include "core/threads.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -38,7 +40,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
                             const MaterialTable& materials, double dt,
                             std::vector<IntruderContact>* contacts) {
   const std::size_t n = p.size();
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads_for(n);
   if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
 #pragma omp parallel num_threads(nthreads)
   {

@@ -1,5 +1,7 @@
 #include "integrate/velocity_verlet.hpp"
 
+#include "core/threads.hpp"
+
 namespace granlift::integrate {
 
 namespace {
@@ -27,7 +29,7 @@ inline void kick(Particles& p, std::size_t i, double half) {
 void initial_integrate(Particles& p, double dt) {
   const std::size_t n = p.size();
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads_for(n))
   for (std::size_t i = 0; i < n; ++i) {
     kick(p, i, half);
     p.x[i] += dt * p.vx[i];
@@ -39,7 +41,7 @@ void initial_integrate(Particles& p, double dt) {
 void final_integrate(Particles& p, double dt) {
   const std::size_t n = p.size();
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads_for(n))
   for (std::size_t i = 0; i < n; ++i) kick(p, i, half);
 }
 

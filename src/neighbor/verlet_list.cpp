@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include "core/threads.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -211,7 +213,7 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   buckets.fill(n, saved, index_of_tag);
 
   // 5. Bulk half list, i < j, neither an intruder, not both prescribed.
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads_for(n);
   std::vector<std::vector<std::uint32_t>> part_partner(nthreads);
   std::vector<std::uint32_t> count(n, 0);
 #pragma omp parallel num_threads(nthreads)
@@ -250,7 +252,7 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   partner.reserve(first[n]);
   for (auto& v : part_partner) partner.insert(partner.end(), v.begin(), v.end());
   history.assign(3 * partner.size(), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(nthreads)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = first[i]; k < first[i + 1]; ++k)
       buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
@@ -302,17 +304,18 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
   const std::size_t n = p.size();
   if (x0_.size() != n) return true;
   const double g = settings_.affine_shear_rate;
+  const double u0 = settings_.affine_offset_velocity;
   const double dt = time - build_time_;
   // The two largest displacements relative to the streaming flow bound the
   // relative displacement of any pair (M1 + M2); the streaming velocity
   // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).
   double m1 = 0.0, m2 = 0.0;  // squared
-#pragma omp parallel
+#pragma omp parallel num_threads(threads_for(n))
   {
     double a1 = 0.0, a2 = 0.0;
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      const double dx = p.x[i] - x0_[i] - g * z0_[i] * dt;
+      const double dx = p.x[i] - x0_[i] - (g * z0_[i] + u0) * dt;
       const double dy = p.y[i] - y0_[i];
       const double dz = p.z[i] - z0_[i];
       const double d2 = dx * dx + dy * dy + dz * dz;

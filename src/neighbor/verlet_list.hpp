@@ -22,8 +22,12 @@ struct NeighborSettings {
   // brought an unlisted pair into contact. Displacements are measured
   // relative to the streaming flow u = affine_shear_rate * z e_x, so that a
   // steady shear does not by itself force rebuilds (the bound accounts for
-  // the streaming velocity difference across a pair; see needs_rebuild).
+  // the streaming velocity difference across a pair; see needs_rebuild). A
+  // uniform offset velocity cancels in pair separations, so subtracting it
+  // is always allowed; it helps when one body (a fixed intruder) does not
+  // stream.
   double affine_shear_rate = 0.0;  // 1/s
+  double affine_offset_velocity = 0.0;  // m/s: u = affine_shear_rate * z + this
   bool spatial_sort = true;        // reorder particles by cell at each build
 };
 
@@ -33,7 +37,10 @@ class VerletList {
   explicit VerletList(NeighborSettings s) : settings_(s) {}
 
   const NeighborSettings& settings() const { return settings_; }
-  void set_affine_shear_rate(double g) { settings_.affine_shear_rate = g; }
+  void set_streaming(double shear_rate, double offset_velocity) {
+    settings_.affine_shear_rate = shear_rate;
+    settings_.affine_offset_velocity = offset_velocity;
+  }
 
   // Wraps positions into the box, re-sorts particles by cell (if enabled)
   // and rebuilds both lists, carrying contact history over. Returns true if
