@@ -391,7 +391,7 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     Row row;
     const std::string name = d.filename().string();
     std::string status = case_status(d);
-    nlohmann::json doc;
+    nlohmann::json doc = nlohmann::json::object();
     if (status == "done") {
       try {
         std::ifstream in(d / "summary.json");
@@ -416,7 +416,7 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     std::vector<std::pair<std::string, nlohmann::json>> flat;
     flatten(doc, "", flat);
     for (auto& [k, v] : flat) {
-      if (k == "name" || k == "status" || k == "groups") continue;  // reserved columns
+      if (k.empty() || k == "name" || k == "status" || k == "groups") continue;  // reserved
       columns.insert(k);
       row.cells[k] = v;
     }
