@@ -10,9 +10,12 @@ struct CommandContext {
 };
 
 void add_collide_command(CLI::App& app, CommandContext& ctx);
+void add_run_command(CLI::App&, CommandContext&);
+void add_info_command(CLI::App&, CommandContext&);
 void add_figures_command(CLI::App&, CommandContext&);
 void add_stats_command(CLI::App&, CommandContext&);
 void add_theory_command(CLI::App&, CommandContext&);
 void add_sweep_command(CLI::App&, CommandContext&);
+void add_fluid_command(CLI::App&, CommandContext&);
 
 }  // namespace granlift::cli

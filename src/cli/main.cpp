@@ -13,10 +13,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", GRANLIFT_VERSION);
   granlift::cli::CommandContext ctx;
   granlift::cli::add_collide_command(app, ctx);
+  granlift::cli::add_run_command(app, ctx);
+  granlift::cli::add_info_command(app, ctx);
   granlift::cli::add_figures_command(app, ctx);
   granlift::cli::add_stats_command(app, ctx);
   granlift::cli::add_theory_command(app, ctx);
   granlift::cli::add_sweep_command(app, ctx);
+#ifdef GRANLIFT_HAVE_FLUID
+  granlift::cli::add_fluid_command(app, ctx);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,172 @@
+// `granlift fluid CASE --slip LIST [--wall no-slip|free-slip]
+//  [--grid coarse|medium|fine] [--outer-radius A] --out DIR`:
+// steady Navier-Stokes flow past the fixed, non-rotating intruder in the
+// Newtonian analogue of a case (paper Sec. 3.4): d_i = R d, I = gamma0 d /
+// sqrt(P0/rho), eta = mu(I) P0 / gamma0, rho_f = rho phi.
+// Writes DIR/fluid.csv (one row per slip), DIR/fluid_surface_<u>.csv and
+// DIR/fluid_field_<u>.csv (y = 0 plane). Progress on stderr. Exit 2 for a bad
+// command line or case (the message names the flag or key).
+#ifdef GRANLIFT_HAVE_FLUID  // built only with the fluid part (GRANLIFT_FLUID)
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli/commands.hpp"
+#include "fluid/fluid.hpp"
+#include "io/case.hpp"
+#include "theory/fluid_lift.hpp"
+#include "theory/granular_scaling.hpp"
+
+namespace granlift::cli {
+namespace {
+
+struct FluidOptions {
+  std::string case_path;
+  std::string slip_list;
+  std::vector<std::string> sets;
+  std::string wall = "no-slip";
+  std::string grid = "coarse";
+  double outer_radius = 200.0;
+  double packing_fraction = theory::kDefaultPackingFraction;
+  double memory_limit_gb = 12.0;
+  std::string out;
+};
+
+std::vector<double> parse_slips(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t pos = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    while (pos < item.size() && (item[pos] == ' ' || item[pos] == '\t')) ++pos;
+    if (item.empty() || pos != item.size() || !std::isfinite(x))
+      throw CLI::ValidationError("--slip", "'" + item + "' is not a finite velocity (m/s) in '" + list +
+                                               "'; give comma-separated values, e.g. 0.05,0.1");
+    out.push_back(x);
+  }
+  if (out.empty() || list.back() == ',')
+    throw CLI::ValidationError("--slip", "'" + list + "' is not a comma-separated list of velocities");
+  return out;
+}
+
+// File-name tag of a slip velocity: 0.05 -> "0.05", -0.1 -> "-0.1".
+std::string slip_tag(double u) { return fmt::format("{:g}", u); }
+
+}  // namespace
+
+void add_fluid_command(CLI::App& app, CommandContext& ctx) {
+  auto opt = std::make_shared<FluidOptions>();
+  auto* cmd = app.add_subcommand(
+      "fluid",
+      "Navier-Stokes flow past the fixed intruder in the case's Newtonian analogue: lift, drag, "
+      "torque, modified lifts, surface stresses and the y=0 field");
+  cmd->add_option("CASE", opt->case_path, "case file (TOML)")->required();
+  cmd->add_option("--slip", opt->slip_list,
+                  "comma-separated slip velocities u_s in m/s (write --slip=-0.1,0.1 when the "
+                  "first is negative)")
+      ->required();
+  cmd->add_option("--set", opt->sets, "override a case key, section.key=value (repeatable)");
+  cmd->add_option("--wall", opt->wall, "intruder surface: no-slip (default) or free-slip")
+      ->check(CLI::IsMember({"no-slip", "free-slip"}));
+  cmd->add_option("--grid", opt->grid, "grid level: coarse (default), medium or fine")
+      ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cmd->add_option("--outer-radius", opt->outer_radius,
+                  "outer boundary radius in intruder radii a (default 200), > 2")
+      ->check(CLI::Range(2.0 + 1e-9, 1e6));
+  cmd->add_option("--packing-fraction", opt->packing_fraction,
+                  "phi giving rho_f = rho phi (default 0.58), in (0, 1]")
+      ->check(CLI::Range(1e-9, 1.0));
+  cmd->add_option("--memory-limit", opt->memory_limit_gb,
+                  "refuse grids whose estimated memory exceeds this many GB (default 12)")
+      ->check(CLI::Range(1e-3, 1e6));
+  cmd->add_option("--out", opt->out, "output directory (created if missing)")->required();
+  cmd->callback([opt, &ctx]() {
+    const std::vector<double> slips = parse_slips(opt->slip_list);
+    io::CaseSpec c;
+    try {
+      c = io::load_case(opt->case_path, opt->sets);
+    } catch (const io::CaseError& e) {
+      ctx.exit_code = 2;
+      throw std::runtime_error(e.what());
+    }
+    const double d = c.bed.diameter, di = c.intruder_diameter();
+    const double rho = c.bed.density, P0 = c.flow.pressure, gamma0 = c.flow.shear_rate;
+    const theory::FluidAnalogue f =
+        theory::granular_fluid_analogue(d, di, rho, P0, gamma0, opt->packing_fraction);
+    const double uscale = theory::slip_velocity_scale(gamma0, di, d);
+    std::filesystem::create_directories(opt->out);
+
+    fluid::Problem base;
+    base.radius = f.radius;
+    base.density = f.density;
+    base.viscosity = f.viscosity;
+    base.shear_rate = gamma0;
+    base.pressure = P0;
+    base.wall = opt->wall == "free-slip" ? fluid::Wall::FreeSlip : fluid::Wall::NoSlip;
+    base.grid = opt->grid == "fine"     ? fluid::GridLevel::Fine
+                : opt->grid == "medium" ? fluid::GridLevel::Medium
+                                        : fluid::GridLevel::Coarse;
+    base.outer_radius = opt->outer_radius;
+    base.memory_limit = opt->memory_limit_gb * 1e9;
+
+    const fluid::Estimate est = fluid::estimate(base);
+    std::cerr << fmt::format(
+        "granlift fluid: grid {}x{}x{} (r, theta, phi; half domain), {} unknowns; estimated "
+        "{:.2f} GB and ~{:.0f} s per slip velocity\n",
+        est.grid.n_r, est.grid.n_theta, est.grid.n_phi, est.unknowns, est.memory_bytes / 1e9,
+        est.seconds);
+    if (est.memory_bytes > base.memory_limit)
+      throw std::runtime_error(fmt::format("estimated memory {:.2f} GB exceeds --memory-limit {:.2f} GB",
+                                           est.memory_bytes / 1e9, opt->memory_limit_gb));
+
+    std::ofstream csv(opt->out + "/fluid.csv");
+    if (!csv) throw std::runtime_error("cannot write " + opt->out + "/fluid.csv");
+    csv << fmt::format(
+        "# granlift fluid {}: units slip_velocity m/s, slip_scaled = u_s/(gamma0 (d_i+d)) (-), "
+        "lift/drag N (+z/+x), torque_y N m; rho_f={:.10g} kg/m3 eta={:.10g} Pa s a={:.10g} m "
+        "gamma0={:.10g} 1/s P0={:.10g} Pa wall={} grid={} outer_radius={:g}a\n",
+        opt->case_path, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall, opt->grid,
+        opt->outer_radius);
+    csv << "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
+           "lift_positive_pressure\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t q = 0; q < slips.size(); ++q) {
+      fluid::Problem p = base;
+      p.slip_velocity = slips[q];
+      const double done = static_cast<double>(q) / static_cast<double>(slips.size());
+      auto progress = [&](std::string_view stage, double frac, double eta) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double left = static_cast<double>(slips.size() - q - 1) * est.seconds + std::max(eta, 0.0);
+        std::cerr << fmt::format("  u_s={:g} m/s [{}/{}] {} {:.0f}%  elapsed {:.0f} s, ETA {:.0f} s\n",
+                                 slips[q], q + 1, slips.size(), stage,
+                                 100.0 * (done + frac / static_cast<double>(slips.size())), el, left);
+      };
+      const fluid::Result r = fluid::solve(p, progress);
+      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", slips[q],
+                         slips[q] / uscale, r.lift, r.drag, r.torque_y, r.lift_leading_hemisphere,
+                         r.lift_positive_pressure);
+      csv.flush();
+      fluid::write_surface_csv(opt->out + "/fluid_surface_" + slip_tag(slips[q]) + ".csv", r.surface);
+      fluid::write_field_csv(opt->out + "/fluid_field_" + slip_tag(slips[q]) + ".csv", r.field);
+    }
+    ctx.exit_code = 0;
+  });
+}
+
+}  // namespace granlift::cli
+#endif  // GRANLIFT_HAVE_FLUID
