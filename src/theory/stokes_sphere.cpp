@@ -160,7 +160,10 @@ double blocking_slip_velocity(double shear_rate, double intruder_diameter) {
 }
 
 double leading_hemisphere_lift(const StokesShearFlow& f) {
-  return kPi * f.viscosity * f.shear_rate * f.radius * f.radius;
+  // n_x > 0 gives +pi eta gamma a^2; the whole sphere gives 0, so the other
+  // half (leading when u_s < 0) gives the opposite.
+  const double F = kPi * f.viscosity * f.shear_rate * f.radius * f.radius;
+  return f.slip_velocity < 0.0 ? -F : F;
 }
 
 double positive_pressure_lift_limit(const StokesShearFlow& f) {

@@ -64,15 +64,19 @@ double free_rotation_rate(double shear_rate);
 // changes sign: u_s = 8 gamma a / 3 = 4 gamma d_i / 3 (Camassa et al. 2011,
 // the blocking -> no-blocking transition; paper Sec. 3.3).
 double blocking_slip_velocity(double shear_rate, double intruder_diameter);
-// Leading-hemisphere lift F_LH = int_{n_x>0} t_z dS = pi eta gamma a^2,
-// independent of u_s and P0 (paper Sec. 3.3 modification).
+// Leading-hemisphere lift (paper Sec. 3.3 modification): the traction
+// integrated over the half facing the incoming flow only. For u_s >= 0
+// that is n_x > 0 and F_LH = int_{n_x>0} t_z dS = pi eta gamma a^2,
+// independent of u_s and P0; for u_s < 0 it is n_x < 0 and F_LH = -pi eta
+// gamma a^2 (antisymmetric like F_L, paper Sec. 3.1).
 double leading_hemisphere_lift(const StokesShearFlow& f);
 // The u_s -> infinity limit of the (P>0, tau=0) lift, 5 pi eta gamma a^2 / 4.
 double positive_pressure_lift_limit(const StokesShearFlow& f);
 
 // ---- Surface quadrature ----
 // Integral of g(n) over the sphere surface (area element a^2 dS_unit),
-// or over the leading hemisphere n_x > 0. Parametrised about the x axis as
+// or over the hemisphere n_x > 0 (`LeadingHemisphere`: the leading side
+// for u_s >= 0). Parametrised about the x axis as
 // n = (c, rho cos phi, rho sin phi), rho = sqrt(1-c^2), dS = a^2 dc dphi
 // (Archimedes), with composite Gauss–Legendre (8 points x `panels`) in c and
 // in phi; exact to round-off for polynomials in n of low degree.

@@ -185,6 +185,21 @@ TEST(StokesIntegrals, LeadingHemisphereLift) {
     EXPECT_NEAR(tz, -0.25 * expect, 1e-10);
   }
   EXPECT_NEAR(gt::leading_hemisphere_lift(base(0)), 0.0687, 5e-5);
+  // u_s < 0: the flow comes from -x, the leading half is n_x < 0, whose
+  // lift is (whole sphere) - (n_x > 0).
+  const auto f = base(-0.2);
+  const double whole = gt::integrate_traction(f).force[2];
+  const double pos = gt::integrate_traction(f, gt::SurfaceRegion::LeadingHemisphere).force[2];
+  EXPECT_NEAR(gt::leading_hemisphere_lift(f), whole - pos, 1e-10);
+  EXPECT_LT(gt::leading_hemisphere_lift(f), 0.0);
+}
+
+// F_(P>0, tau=0) is antisymmetric in u_s like F_L.
+TEST(StokesIntegrals, PositivePressureLiftAntisymmetric) {
+  for (double us : {0.05, 0.2, 0.7}) {
+    EXPECT_NEAR(gt::positive_pressure_lift(base(-us)), -gt::positive_pressure_lift(base(us)),
+                1e-10);
+  }
 }
 
 // §5 table of F_(P>0, tau=0) for the base case; u*_s = u_s / 0.1 m/s.
