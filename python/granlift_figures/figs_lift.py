@@ -6,7 +6,7 @@ import numpy as np
 from . import style
 from .analysis import parabolic_peak, zero_crossing
 from .common import (LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS,
-                     errorbars, finite_curve, new_figure,
+                     corners_by_emptiness, errorbars, finite_curve, new_figure,
                      panel_letter, place_inset, theory_curves, top_scaled_axis)
 from .registry import Skip, figure
 
@@ -51,7 +51,12 @@ def fig2(ctx):
     ax.set_xlabel(LABEL_US)
     ax.set_ylabel(LABEL_FL)
     top_scaled_axis(ax, s.first.velocity_scale)
-    ax.legend(loc="best")
+    px, py = list(u), list(F)
+    for cv in (c, c2):
+        if cv:
+            px.extend(cv[0])
+            py.extend(cv[1])
+    ax.legend(loc=corners_by_emptiness(ax, px, py, 0.42, 0.3)[0])
     ctx.save(fig, "fig2_lift_vs_slip")
 
 
