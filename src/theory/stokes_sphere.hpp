@@ -91,7 +91,7 @@ ForceTorque integrate_traction(const StokesShearFlow& f,
                                SurfaceRegion region = SurfaceRegion::Whole,
                                std::size_t panels = 16);
 
-// The (P>0, tau=0) modification (paper Sec. 3.3, fig. 9c): only the
+// The (P>0, tau=0) modification (paper Sec. 3.3, fig. 11c): only the
 // positive part of the pressure acts, and no shear,
 //   F = -int_{P>0} P n_z dS.
 // For each s the set {psi : P > 0} is found exactly (bracketed roots of the
