@@ -90,7 +90,9 @@ ColumnData read_csv_column(const std::string& text, const std::string& source,
                            const ColumnRequest& req) {
   ColumnData out;
   out.format = TableFormat::Csv;
-  std::istringstream in(text);
+  // A UTF-8 byte-order mark (spreadsheet exports) would otherwise stick to
+  // the first header name.
+  std::istringstream in(text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text);
   std::string raw;
   std::size_t lineno = 0, col = 0, header_line = 0;
   bool have_header = false;

@@ -41,6 +41,12 @@ TEST(CsvColumn, ReadsTrimmedAndQuotedHeaders) {
   EXPECT_EQ(e.header.size(), 3u);
 }
 
+TEST(CsvColumn, IgnoresByteOrderMark) {
+  const auto d = gs::read_csv_column("\xEF\xBB\xBFtime,x\n0,1\n1,2\n", "bom.csv", {"time", 0.5});
+  EXPECT_EQ(d.header.front(), "time");
+  EXPECT_EQ(d.values, (std::vector<double>{1.0}));
+}
+
 TEST(CsvColumn, SkipUntilUsesFirstColumn) {
   const auto d = gs::read_csv_column(kCsv, "t.csv", {"lift_force", 1.0});
   ASSERT_EQ(d.values.size(), 2u);  // t = 1.0 kept (only t < T dropped)
