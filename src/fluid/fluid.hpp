@@ -46,6 +46,9 @@ struct Problem {
   GridLevel grid = GridLevel::Medium;
   std::optional<GridSize> grid_size;  // overrides `grid` when set
   double outer_radius = 200.0;        // R_out / a
+  // Radial stretching: first cells wall_stretch times the mean d(ln r),
+  // ln(r/a) = ln(R_out/a) (c xi + (1-c) xi^2); 1 = purely logarithmic.
+  double wall_stretch = 0.5;
   OuterBoundary outer = OuterBoundary::Zero;
   // Exponentially-fitted artificial viscosity where the cell Peclet number
   // rho |u_inf| h / eta exceeds 2 (far field only; see docs/fluid.md).
@@ -54,7 +57,7 @@ struct Problem {
   int max_iterations = 60;
   double tolerance = 1e-10;     // relative change of the solution, max norm
   double memory_limit = 12e9;   // bytes; solve() refuses larger estimates
-  Ordering ordering = Ordering::Metis;
+  Ordering ordering = Ordering::Amd;  // fill-reducing ordering for the LU
   double field_half_width = 10.0;  // y = 0 sampling window |x|,|z| <= this * a
   int field_points = 81;           // per direction
 };

@@ -78,16 +78,23 @@ struct Grid {
   std::vector<double> rn, rc, tn, tc, pn, pc;
   long n_ur = 0, n_ut = 0, n_up = 0, n_p = 0, n = 0;
 
-  Grid(const GridSize& g, double radius, double outer) {
+  Grid(const GridSize& g, double radius, double outer, double wall_c) {
     nr = g.n_r;
     nt = g.n_theta;
     np = g.n_phi;
     a = radius;
+    c_stretch = wall_c;
     R = outer * radius;
     dt = 0.5 * kPi / nt;
     dp = 2.0 * kPi / np;
     dlnr = std::log(R / a) / nr;
-    for (int i = 0; i <= nr; ++i) rn.push_back(a * std::exp(dlnr * i));
+    // ln(r/a) = L (c xi + (1 - c) xi^2), xi = i/nr: logarithmic stretching
+    // with the first cells c times the mean d(ln r) (the wall pressure and
+    // shear need the resolution; the lift region r ~ 14-70 a stays ~uniform).
+    for (int i = 0; i <= nr; ++i) {
+      const double xi = static_cast<double>(i) / nr;
+      rn.push_back(a * std::exp(dlnr * nr * (wall_c * xi + (1.0 - wall_c) * xi * xi)));
+    }
     rn.back() = R;
     for (int i = 0; i < nr; ++i) rc.push_back(0.5 * (rn[i] + rn[i + 1]));
     for (int j = 0; j <= nt; ++j) tn.push_back(dt * j);
@@ -99,6 +106,13 @@ struct Grid {
     n_up = static_cast<long>(nr) * nt * np;
     n_p = static_cast<long>(nr) * nt * np;
     n = n_ur + n_ut + n_up + n_p;
+  }
+  double c_stretch = 1.0;
+  // Local d(ln r) per cell at radius r (inverse of the stretching map).
+  double local_dlnr(double r) const {
+    const double L = dlnr * nr, s = std::log(r / a) / L, c = c_stretch;
+    const double xi = c >= 1.0 ? s : (-c + std::sqrt(c * c + 4.0 * (1.0 - c) * s)) / (2.0 * (1.0 - c));
+    return dlnr * (c + 2.0 * (1.0 - c) * xi);
   }
   int kw(int k) const { return ((k % np) + np) % np; }
   long ur(int i, int j, int k) const { return (static_cast<long>(i - 1) * nt + j) * np + kw(k); }
@@ -117,7 +131,7 @@ struct Grid {
 class Discretisation {
  public:
   Discretisation(const Problem& pr, const GridSize& gs)
-      : P_(pr), g_(gs, pr.radius, pr.outer_radius) {}
+      : P_(pr), g_(gs, pr.radius, pr.outer_radius, pr.wall_stretch) {}
 
   const Grid& grid() const { return g_; }
 
@@ -249,7 +263,6 @@ class Discretisation {
     const double r = g_.rc[i], dt = g_.dt, dp = g_.dp;
     Lin circ;
     double area = 0;
-    if (j == 0 && std::getenv("GF_NOPOLE")) return {};
     if (j == 0) {
       const double s0 = std::sin(g_.tc[0]);
       for (int kk = 0; kk < g_.np; ++kk) circ.axpy(r * dp * s0, UP(i, 0, kk));
@@ -274,7 +287,7 @@ class Discretisation {
     if (!P_.upwind || P_.density <= 0.0) return mu;
     const auto u = uinf(r, th, ph);
     const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    const double h = r * std::max({g_.dt, std::sin(th) * g_.dp, g_.dlnr});
+    const double h = r * std::max({g_.dt, std::sin(th) * g_.dp, g_.local_dlnr(r)});
     return std::max(mu, 0.5 * P_.density * speed * h);
   }
 
@@ -522,16 +535,6 @@ Assembled assemble(const Discretisation& d) {
                                             A.Ap.data(), A.Ai.data(), A.Ax.data(), nullptr);
   if (st != UMFPACK_OK) throw FluidError("fluid: UMFPACK triplet_to_col failed, status " + std::to_string(st));
   const long nnz = A.Ap.back();
-  if (std::getenv("GF_DEBUG")) {
-    long mx = 0, arg = 0;
-    std::vector<long> rowc(static_cast<size_t>(g.n), 0);
-    for (long c = 0; c < g.n; ++c) {
-      if (A.Ap[c + 1] - A.Ap[c] > mx) { mx = A.Ap[c + 1] - A.Ap[c]; arg = c; }
-      for (long q = A.Ap[c]; q < A.Ap[c + 1]; ++q) rowc[static_cast<size_t>(A.Ai[q])]++;
-    }
-    const long mr = *std::max_element(rowc.begin(), rowc.end());
-    std::fprintf(stderr, "debug: n %ld nnz %ld max col %ld (col %ld) max row %ld  info: lnz %.3g unz %.3g\n", g.n, nnz, mx, arg, mr, 0.0, 0.0);
-  }
   A.Ai.resize(static_cast<size_t>(nnz));
   A.Ax.resize(static_cast<size_t>(nnz));
   return out;
@@ -546,12 +549,10 @@ struct Umf {
   explicit Umf(Ordering ord) {
     umfpack_dl_defaults(control);
     control[UMFPACK_ORDERING] = ord == Ordering::Metis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
-    // The saddle-point matrix has a symmetric pattern (the Stokes block is
-    // symmetric by construction): order A + A' and prefer diagonal pivots;
-    // the unsymmetric (column) strategy fills ~10x more.
-    control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
-    if (const char* e = std::getenv("GF_ORD")) control[UMFPACK_ORDERING] = std::atoi(e);
-    if (const char* e = std::getenv("GF_STRAT")) control[UMFPACK_STRATEGY] = std::atoi(e);
+    // Measured on 2k-17k unknowns: the unsymmetric strategy (column
+    // ordering of A) needs 2-4x fewer flops than the symmetric one (A + A',
+    // diagonal pivots), whose zero pressure diagonal forces delayed pivots.
+    control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_UNSYMMETRIC;
   }
   ~Umf() {
     if (numeric) umfpack_dl_free_numeric(&numeric);
@@ -573,6 +574,7 @@ void check_problem(const Problem& p) {
   if (!(p.outer_radius > 2.0)) bad("outer radius must be > 2 (in units of a)");
   if (!std::isfinite(p.slip_velocity) || !std::isfinite(p.shear_rate)) bad("non-finite flow");
   if (!(p.memory_limit > 0)) bad("memory limit must be > 0");
+  if (!(p.wall_stretch > 0.0 && p.wall_stretch <= 1.0)) bad("wall_stretch must be in (0, 1]");
 }
 
 Estimate symbolic_estimate(const Assembled& as, const GridSize& gs, Umf& umf) {
@@ -761,6 +763,14 @@ Result solve(const Problem& p, const Progress& progress) {
     }
   const double shift = -psum / asum;
 
+  // Lagrange quadratic through (rc0, f0), (rc1, f1), (rc2, f2) evaluated at a.
+  auto extrapolate_wall = [&](auto f) {
+    const double x0 = g.rc[0], x1 = g.rc[1], x2 = g.rc[2];
+    const double l0 = (a - x1) * (a - x2) / ((x0 - x1) * (x0 - x2));
+    const double l1 = (a - x0) * (a - x2) / ((x1 - x0) * (x1 - x2));
+    const double l2 = (a - x0) * (a - x1) / ((x2 - x0) * (x2 - x1));
+    return l0 * f(0) + l1 * f(1) + l2 * f(2);
+  };
   // d f/dr at the wall from a quadratic through (0, f0=0), (h1, f1), (h2, f2).
   auto wall_slope = [](double h1, double f1, double h2, double f2) {
     return (f1 * h2 * h2 - f2 * h1 * h1) / (h1 * h2 * (h2 - h1));
@@ -775,8 +785,10 @@ Result solve(const Problem& p, const Progress& progress) {
       const double th = g.tc[j], ph = g.pc[k];
       const Basis B = basis(th, ph);
       // Head extrapolated linearly to r = a (second order).
-      const double P0c = x[static_cast<size_t>(g.p(0, j, k))], P1c = x[static_cast<size_t>(g.p(1, j, k))];
-      const double Pi_w = P0c + (P0c - P1c) * (rc0 - a) / (rc1 - rc0);
+      // Head extrapolated to r = a by the quadratic through the first three
+      // cell centres (the Stokes pressure varies like r^-2 and r^-3, so a
+      // linear extrapolation would leave an O(h^2/a^2) error of ~10%).
+      const double Pi_w = extrapolate_wall([&](int i) { return x[static_cast<size_t>(g.p(i, j, k))]; });
       // Total tangential velocity at the first two cell centres.
       const auto u0 = cell_u_total(0, j, k), u1 = cell_u_total(1, j, k);
       const auto iw = d.uinf(a, th, ph);
@@ -907,10 +919,7 @@ Result solve(const Problem& p, const Progress& progress) {
       };
       auto pv = [&](int ib, int k) {
         k = g.kw(k);
-        if (ib == 0) {
-          const double q0 = pstatic(0, jl, k), q1 = pstatic(1, jl, k);
-          return q0 + (q0 - q1) * (rc0 - a) / (rc1 - rc0);
-        }
+        if (ib == 0) return extrapolate_wall([&](int i) { return pstatic(i, jl, k); });
         if (ib == g.nr + 1) return pstatic(g.nr - 1, jl, k);
         return pstatic(ib - 1, jl, k);
       };
