@@ -4,6 +4,7 @@ import numpy as np
 from . import style
 from .analysis import drag_coefficient, ratio_with_error, reynolds, viscosity
 from .common import LABEL_USS, errorbars, new_figure, outside_legend, place_inset
+from .data import Row
 from .registry import Skip, figure
 
 
@@ -40,7 +41,9 @@ def fig6(ctx):
     fl = ctx.study.fluid()
     if fl is not None and "drag" in fl:
         base = ctx.study.base_set()
-        r0 = base.first if base is not None else sets[0].first
+        # fluid.csv is the analogue of the base case; without base-case rows
+        # the paper's base parameters (Row defaults) stand in.
+        r0 = base.first if base is not None else Row({})
         eta = viscosity(r0)
         u = fl["slip_velocity"]
         ok = (u > 0) & np.isfinite(fl["drag"])

@@ -156,6 +156,10 @@ def fig5(ctx):
         lab = style.set_label(s.key)
         errorbars(a, s.col("slip_scaled"), s.col("lift_scaled"),
                   s.col("lift_scaled_sem"), col, mk, label=lab)
+        if int((s.col("slip") > 0).sum()) < 3:
+            ctx.note("fig5b: set %s left out (fewer than 3 points with u_s > 0 to fit)"
+                     % style.set_text(s.key))
+            continue
         fm, uz, src = _set_fit(ctx, s)
         if not (math.isfinite(fm) and fm > 0 and math.isfinite(uz) and uz > 0):
             ctx.note("fig5b: set %s left out (%s)" % (
