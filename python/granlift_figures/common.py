@@ -60,7 +60,11 @@ def outside_legend(ax, title=r"$\{\dot\gamma_0,\ P_0,\ R\}$", **kw):
     args = dict(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
                 fontsize=7, title=title, title_fontsize=7)
     args.update(kw)
-    return ax.legend(**args)
+    # Data sets first (their labels are the {gamma0, P0, R} triples), then
+    # CFD points and reference lines.
+    h, l = ax.get_legend_handles_labels()
+    order = sorted(range(len(l)), key=lambda i: (not l[i].startswith(r"$\{"), i))
+    return ax.legend([h[i] for i in order], [l[i] for i in order], **args)
 
 
 _CORNERS = {  # name -> (x0, y0) of a w x h box in axes fraction, legend loc
