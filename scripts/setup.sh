@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs granlift's Debian packages (if missing) and builds it in build/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
+      libcli11-dev libfmt-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
+      python3-matplotlib)
+missing=()
+for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${GRANLIFT_CMAKE_ARGS:-}
+cmake --build build -j"$(nproc)"

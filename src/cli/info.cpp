@@ -1,0 +1,78 @@
+// `granlift info CASE`: what a user wants to know before committing hours.
+#include <omp.h>
+
+#include <chrono>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cell/shear_cell.hpp"
+#include "cli/commands.hpp"
+
+namespace granlift::cli {
+
+void add_info_command(CLI::App& app, CommandContext& ctx) {
+  struct Opts {
+    std::string case_path;
+    std::vector<std::string> sets;
+    int timing_steps = 20;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("info", "Particle counts, scales, memory and run-time estimate of a case");
+  cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
+  cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
+  cmd->add_option("--timing-steps", o->timing_steps,
+                  "steps to time for the run-time estimate (0 = no timing)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([o, &ctx]() {
+    io::CaseSpec c;
+    try {
+      c = io::load_case(o->case_path, o->sets);
+    } catch (const io::CaseError& e) {
+      std::cerr << "granlift info: " << e.what() << "\n";
+      ctx.exit_code = 2;
+      return;
+    }
+    cell::ShearCell cell(c);
+    const auto& s = cell.scales();
+    const auto& n = cell.counts();
+    auto& sim = cell.sim();
+    sim.setup();
+    const double steps = static_cast<double>(cell.total_steps());
+    // Memory: particle arrays (~19 doubles + 4 bytes each), the Verlet list
+    // (4 B partner + 24 B history per pair), per-thread force buffers.
+    const double pairs = static_cast<double>(sim.neighbors.pair_count());
+    const double mem = n.total * (19 * 8.0 + 7.0) + pairs * 28.0 +
+                       omp_get_max_threads() * n.total * 48.0 + 3 * n.total * 8.0;
+    std::cout << fmt::format("case {}\n", o->case_path);
+    std::cout << fmt::format("  particles          {} total: {} bed, {} wall, 1 intruder\n", n.total,
+                             n.bed, n.wall);
+    std::cout << fmt::format("  d, d_i             {:.4g} m, {:.4g} m (R = {:.3g})\n", s.d, s.d_i,
+                             c.intruder.size_ratio);
+    std::cout << fmt::format("  domain             {:.4g} x {:.4g} x {:.4g} m (l_x, l_y, l_z)\n",
+                             s.length, s.width, s.height);
+    std::cout << fmt::format("  inertial number I  {:.4g}\n", s.inertial_number);
+    std::cout << fmt::format("  mu(I), eta         {:.4g}, {:.4g} Pa s\n", s.mu_I, s.viscosity);
+    std::cout << fmt::format("  controller K_s     {:.4g} kg/s (K~_s = {:.3g})\n", s.controller_gain,
+                             c.controller.gain);
+    std::cout << fmt::format("  slip u_s, u*_s     {:.4g} m/s, {:.4g}\n", c.flow.slip_velocity,
+                             c.flow.slip_velocity / s.slip_scale);
+    std::cout << fmt::format("  Rayleigh time      {:.4g} s; time step {:.3g} s = {:.3f} t_R\n",
+                             s.rayleigh_time, c.run.time_step, c.run.time_step / s.rayleigh_time);
+    std::cout << fmt::format("  steps              {:.0f} ({:.3g} s simulated)\n", steps, cell.total_time());
+    std::cout << fmt::format("  memory             ~{:.0f} MB\n", mem / 1e6);
+    if (o->timing_steps > 0) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < o->timing_steps; ++k) cell.step();
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = o->timing_steps * n.total / el;
+      std::cout << fmt::format("  speed              {:.3g} particle-steps/s on {} threads ({} steps timed, "
+                               "{} neighbour-list builds)\n",
+                               rate, omp_get_max_threads(), o->timing_steps, sim.neighbors.builds());
+      std::cout << fmt::format("  estimated run time {:.2f} h\n", steps * n.total / rate / 3600.0);
+    }
+    ctx.exit_code = 0;
+  });
+}
+
+}  // namespace granlift::cli

@@ -1,0 +1,76 @@
+// `granlift run CASE --out DIR [--set section.key=value]... [--resume]`
+#include <unistd.h>
+
+#include <iostream>
+
+#include "cell/shear_cell.hpp"
+#include "cli/commands.hpp"
+
+#include <fmt/format.h>
+
+namespace granlift::cli {
+
+namespace {
+std::string fmt_summary(const nlohmann::json& j) {
+  const auto& m = j["measure"];
+  auto pm = [&](const char* q) {
+    const auto& e = m[q];
+    return e["sem"].is_null() ? fmt::format("{:.5g}", e["mean"].get<double>())
+                              : fmt::format("{:.5g} +- {:.2g}", e["mean"].get<double>(),
+                                            e["sem"].get<double>());
+  };
+  std::string s = "measure phase (mean +- standard error):\n";
+  s += fmt::format("  lift F_L            {} N   (F*_L = {:.4g}, u*_s = {:.4g})\n", pm("lift"),
+                   j["scaled"]["lift"].get<double>(), j["scaled"]["slip"].get<double>());
+  s += fmt::format("  drag F_D            {} N\n", pm("drag"));
+  s += fmt::format("  wall pressure       {} Pa\n", pm("wall_pressure"));
+  s += fmt::format("  packing fraction    {}\n", pm("packing_fraction"));
+  s += fmt::format("  wall tau/P          {}\n", pm("friction_coefficient"));
+  s += fmt::format("  intruder omega_y    {} rad/s\n", pm("angular_velocity"));
+  s += fmt::format("  intruder z          {} m\n", pm("intruder_z"));
+  s += fmt::format("  {} particles, {:.3g} particle-steps/s on {} threads, {:.1f} s wall\n",
+                   j["particles"]["total"].get<std::size_t>(),
+                   j["performance"]["particle_steps_per_second"].get<double>(),
+                   j["performance"]["threads"].get<int>(), j["performance"]["wall_seconds"].get<double>());
+  return s;
+}
+}  // namespace
+
+void add_run_command(CLI::App& app, CommandContext& ctx) {
+  struct Opts {
+    std::string case_path, out;
+    std::vector<std::string> sets;
+    bool resume = false, quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("run", "Run the shear-cell simulation of a case file");
+  cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
+  cmd->add_option("--out", o->out, "output directory (timeseries.csv, summary.json, checkpoint.bin)")
+      ->required();
+  cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
+  cmd->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin if it exists");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->callback([o, &ctx]() {
+    io::CaseSpec c;
+    try {
+      c = io::load_case(o->case_path, o->sets);
+    } catch (const io::CaseError& e) {
+      std::cerr << "granlift run: " << e.what() << "\n";
+      ctx.exit_code = 2;
+      return;
+    }
+    const bool tty = isatty(2);
+    auto progress = [tty](const std::string& line) {
+      if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;
+      else std::cerr << line << "\n";
+    };
+    const auto j = cell::run_case(c, o->out, o->resume,
+                                  o->quiet ? std::function<void(const std::string&)>() : progress);
+    if (tty && !o->quiet) std::cerr << "\n";
+    std::cerr << fmt_summary(j) << "results: " << o->out << "/summary.json, " << o->out
+              << "/timeseries.csv\n";
+    ctx.exit_code = 0;
+  });
+}
+
+}  // namespace granlift::cli

@@ -1,0 +1,24 @@
+#pragma once
+// The two rough walls as one symmetric rigid pair (issue 3, trap b): the
+// half-gap h obeys M dw/dt = (F_top - F_bottom)/2 - P0 A in the
+// pressure-controlled phase, so z_t = -z_b = h stays centred on the
+// intruder; afterwards h is held (fixed volume).
+namespace granlift::control {
+
+struct WallPair {
+  double half_gap = 0.0;      // h = z_t = -z_b, m
+  double velocity = 0.0;      // dh/dt, m/s
+  double mass = 0.0;          // of one wall, kg
+  double area = 0.0;          // l_x l_y, m2
+  double pressure = 0.0;      // P0, Pa
+
+  // One step of the pressure-controlled phase given the contact forces on
+  // the walls (z components, N). Semi-implicit Euler: the new velocity
+  // moves the walls in the next drift.
+  void pressure_step(double force_top_z, double force_bottom_z, double dt) {
+    const double f = 0.5 * (force_top_z - force_bottom_z) - pressure * area;
+    velocity += dt * f / mass;
+  }
+};
+
+}  // namespace granlift::control
