@@ -189,6 +189,15 @@ class Discretisation {
     return l;
   }
 
+  // Free slip on r = a: zero tangential stress with u_r = 0 means
+  // d(u_t/r)/dr = 0, so f = u_t/r = f_w + B (r - a)^2 near the wall and
+  // f_w = w0 f(rc0) + w1 f(rc1); then omega_t = +-2 f_w (total velocity).
+  std::pair<double, double> free_slip_weights() const {
+    const double h0 = g_.rc[0] - g_.a, h1 = g_.rc[1] - g_.a;
+    const double den = h1 * h1 - h0 * h0;
+    return {h1 * h1 / den, -h0 * h0 / den};
+  }
+
   // ---- edge vorticity omega' (Stokes theorem on the dual face)
   double rlo(int i) const { return i == 0 ? g_.a : g_.rc[i - 1]; }
   double rhi(int i) const { return i == g_.nr ? g_.R : g_.rc[i]; }
@@ -201,10 +210,14 @@ class Discretisation {
     if (i == 0 && P_.wall == Wall::FreeSlip) {
       // Zero tangential stress on u_r = 0: d(u_th)/dr = u_th/r, so
       // omega_ph = 2 u_th/a, with u_th(a) = u_th(rc0) a/rc0 (total velocity).
+      // f = u_th/r has zero slope at the wall; f(a) from the even quadratic
+      // through the first two cell centres (second order).
+      const auto [w0, w1] = free_slip_weights();
       Lin l;
-      const double r0 = g_.rc[0];
-      l.axpy(2.0 / r0, UT(0, j, k));
-      l.c += 2.0 / r0 * uinf(r0, g_.tn[j], g_.pc[k])[1];
+      l.axpy(2.0 * w0 / g_.rc[0], UT(0, j, k));
+      l.axpy(2.0 * w1 / g_.rc[1], UT(1, j, k));
+      l.c += 2.0 * (w0 / g_.rc[0] * uinf(g_.rc[0], g_.tn[j], g_.pc[k])[1] +
+                    w1 / g_.rc[1] * uinf(g_.rc[1], g_.tn[j], g_.pc[k])[1]);
       return l;  // omega_inf has no ph component
     }
     Lin circ;
@@ -232,10 +245,13 @@ class Discretisation {
     const double lo = rlo(i), hi = rhi(i), st = std::sin(g_.tc[j]), dp = g_.dp;
     if (i == 0 && P_.wall == Wall::FreeSlip) {
       // omega_th = -2 u_ph/a on a free-slip wall; omega_inf,th = -gamma sin th.
+      const auto [w0, w1] = free_slip_weights();
       Lin l;
-      const double r0 = g_.rc[0];
-      l.axpy(-2.0 / r0, UP(0, j, k));
-      l.c += -2.0 / r0 * uinf(r0, g_.tc[j], g_.pn[k])[2] + P_.shear_rate * st;
+      l.axpy(-2.0 * w0 / g_.rc[0], UP(0, j, k));
+      l.axpy(-2.0 * w1 / g_.rc[1], UP(1, j, k));
+      l.c += -2.0 * (w0 / g_.rc[0] * uinf(g_.rc[0], g_.tc[j], g_.pn[k])[2] +
+                     w1 / g_.rc[1] * uinf(g_.rc[1], g_.tc[j], g_.pn[k])[2]) +
+             P_.shear_rate * st;
       return l;
     }
     Lin circ;
@@ -797,8 +813,9 @@ Result solve(const Problem& p, const Progress& progress) {
         tau_t = mu * wall_slope(rc0 - a, u0[1], rc1 - a, u1[1]);
         tau_p = mu * wall_slope(rc0 - a, u0[2], rc1 - a, u1[2]);
       } else {
-        uw_t = u0[1] * a / rc0;
-        uw_p = u0[2] * a / rc0;
+        const auto [w0, w1] = d.free_slip_weights();
+        uw_t = a * (w0 * u0[1] / rc0 + w1 * u1[1] / rc1);
+        uw_p = a * (w0 * u0[2] / rc0 + w1 * u1[2] / rc1);
       }
       // Normal viscous stress 2 mu du_r/dr from the r-faces (total u_r = 0 at a).
       const double ur1 = ev(d.UR(1, j, k)) + d.uinf(g.rn[1], th, ph)[0];
@@ -911,7 +928,9 @@ Result solve(const Problem& p, const Progress& progress) {
         const double phk = g.pn[g.kw(k)];
         if (ib == 0) {
           if (p.wall == Wall::NoSlip) return -d.uinf(a, g.tc[jl], phk)[2];
-          const double tot = (ev(d.UP(0, jl, k)) + d.uinf(rc0, g.tc[jl], phk)[2]) * a / rc0;
+          const auto [w0, w1] = d.free_slip_weights();
+          const double tot = a * (w0 * (ev(d.UP(0, jl, k)) + d.uinf(rc0, g.tc[jl], phk)[2]) / rc0 +
+                                  w1 * (ev(d.UP(1, jl, k)) + d.uinf(rc1, g.tc[jl], phk)[2]) / rc1);
           return tot - d.uinf(a, g.tc[jl], phk)[2];
         }
         if (ib == g.nr + 1) return d.outer_value(g.tc[jl], phk)[2];

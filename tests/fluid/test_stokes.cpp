@@ -143,7 +143,12 @@ TEST(FluidStokesFreeSlip, DragWithinOnePercent) {
   // Free-slip (bubble) sphere in uniform flow: F_x = -4 pi eta a u_s
   // (Hadamard-Rybczynski with zero inner viscosity); its Stokeslet is imposed
   // at R_out.
+  // The free-slip wall pressure and normal stress need twice the radial
+  // resolution of the no-slip case: 10 radial cells over [a, 2.2a]
+  // (measured: n_theta = 10 with the default 7 cells over [a, 3a] is 1.5% low).
   gf::Problem p = stokes_case(10);
+  p.outer_radius = 2.2;
+  p.grid_size = gf::GridSize{10, 10, 40};
   p.shear_rate = 0.0;
   p.wall = gf::Wall::FreeSlip;
   const gf::Result r = gf::solve(p);
