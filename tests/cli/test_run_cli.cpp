@@ -1,0 +1,149 @@
+// `granlift run` end to end on a tiny cell: outputs, a real kill and
+// resume that must end bitwise identical, and bad input.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kTinyCase = R"(
+[intruder]
+size_ratio = 1
+[flow]
+slip_velocity_scaled = 1.0
+[domain]
+length = 4
+width = 4
+height = 12
+[controller]
+exclusion_radius = 1
+[run]
+pressure_time = 0.05
+settle_time = 0.02
+measure_time = 0.3
+threads = 1
+[output]
+checkpoint_interval = 0.02
+)";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("granlift-test-run-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(GRANLIFT_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+TEST(RunCli, TinyCellWritesSummaryAndTimeseries) {
+  const auto d = scratch("outputs");
+  std::ofstream(d / "case.toml") << kTinyCase;
+  ASSERT_EQ(run("run " + (d / "case.toml").string() + " --quiet --out " + (d / "out").string()), 0);
+  const auto j = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  for (const char* q : {"lift", "drag", "wall_pressure", "packing_fraction", "friction_coefficient",
+                        "angular_velocity", "intruder_z"}) {
+    ASSERT_TRUE(j["measure"].contains(q)) << q;
+    EXPECT_TRUE(j["measure"][q]["mean"].is_number()) << q;
+    EXPECT_TRUE(j["measure"][q].contains("sem")) << q;
+  }
+  EXPECT_GT(j["particles"]["total"].get<int>(), 100);
+  EXPECT_NEAR(j["derived"]["inertial_number"].get<double>(), 0.0395, 0.0002);
+  EXPECT_DOUBLE_EQ(j["scaled"]["slip"].get<double>(), 1.0);
+  EXPECT_TRUE(j["performance"]["particle_steps_per_second"].get<double>() > 0);
+  EXPECT_EQ(j["case"]["intruder"]["size_ratio"].get<double>(), 1.0);
+  // A sheared dense bed, pushed by walls at P0.
+  const double phi = j["measure"]["packing_fraction"]["mean"].get<double>();
+  EXPECT_GT(phi, 0.45);
+  EXPECT_LT(phi, 0.66);
+  const double P = j["measure"]["wall_pressure"]["mean"].get<double>();
+  EXPECT_GT(P, 200.0);
+  EXPECT_LT(P, 3000.0);
+  // u_s > 0: the bed streams past the fixed intruder at -u_s, so the drag is along -x.
+  EXPECT_LT(j["measure"]["drag"]["mean"].get<double>(), 0.0);
+  const std::string ts = slurp(d / "out" / "timeseries.csv");
+  EXPECT_NE(ts.find("time,phase,intruder_fx"), std::string::npos);
+  EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 300);
+}
+
+TEST(RunCli, KilledRunResumesBitwise) {
+  const auto d = scratch("resume");
+  std::ofstream(d / "case.toml") << kTinyCase;
+  const std::string c = (d / "case.toml").string();
+  ASSERT_EQ(run("run " + c + " --quiet --out " + (d / "a").string()), 0);
+  // Start B, kill it (SIGKILL) once it has written a checkpoint mid-run.
+  const fs::path b = d / "b";
+  const std::string kill_script =
+      "bash -c '" + std::string(GRANLIFT_BINARY) + " run " + c + " --quiet --out " + b.string() +
+      " >/dev/null 2>&1 & pid=$!; for i in $(seq 1 3000); do "
+      "if [ -f " + (b / "checkpoint.bin").string() + " ] && [ $(grep -c . " + (b / "timeseries.csv").string() +
+      " 2>/dev/null || echo 0) -gt 80 ]; then break; fi; sleep 0.01; done; kill -9 $pid; wait $pid 2>/dev/null; true'";
+  ASSERT_EQ(std::system(kill_script.c_str()), 0);
+  ASSERT_TRUE(fs::exists(b / "checkpoint.bin"));
+  ASSERT_FALSE(fs::exists(b / "summary.json")) << "the run finished before it could be killed";
+  ASSERT_EQ(run("run " + c + " --quiet --resume --out " + b.string()), 0);
+  auto ja = nlohmann::json::parse(slurp(d / "a" / "summary.json"));
+  auto jb = nlohmann::json::parse(slurp(b / "summary.json"));
+  EXPECT_TRUE(jb["performance"]["resumed"].get<bool>());
+  EXPECT_EQ(ja["measure"].dump(), jb["measure"].dump());
+  EXPECT_EQ(slurp(d / "a" / "timeseries.csv"), slurp(b / "timeseries.csv"));
+}
+
+TEST(RunCli, BadCaseFailsCleanlyWithoutSummary) {
+  const auto d = scratch("bad");
+  std::ofstream(d / "case.toml") << "[flow]\npresure = 1000\n";
+  EXPECT_EQ(run("run " + (d / "case.toml").string() + " --out " + (d / "out").string()), 2);
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+  std::ofstream(d / "ok.toml") << kTinyCase;
+  EXPECT_EQ(run("run " + (d / "ok.toml").string() + " --out " + (d / "out").string() +
+                " --set flow.pressure=-3"), 2);
+  EXPECT_EQ(run("run " + (d / "ok.toml").string() + " --out " + (d / "out").string() +
+                " --set nonsense"), 2);
+  EXPECT_EQ(run("run " + (d / "missing.toml").string() + " --out " + (d / "out").string()), 2);
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+}
+
+TEST(CollideCli, PrintsJsonAndRejectsBadFlags) {
+  const std::string base = std::string(GRANLIFT_BINARY) +
+                           " collide --d1 0.005 --d2 0.005 --density 2500 --youngs-modulus 5e7 "
+                           "--poisson-ratio 0.4 --restitution 0.8 --friction 0.5 --speed 0.1";
+  FILE* f = popen((base + " 2>/dev/null").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, f)) out.append(buf, n);
+  EXPECT_EQ(pclose(f), 0);
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_NEAR(j["restitution"].get<double>(), 0.8, 0.004);
+  EXPECT_NEAR(j["contact_time"].get<double>(), 421e-6, 3e-6);
+  EXPECT_TRUE(j["theory"].contains("contact_time"));
+  EXPECT_TRUE(j["theory"].contains("max_overlap"));
+  EXPECT_GT(j["max_normal_force"].get<double>(), 0.0);
+  EXPECT_EQ(run("collide --d1 0.005 --d2 0.005 --density 2500 --youngs-modulus 5e7 --poisson-ratio 0.4 "
+                "--restitution 1.2 --friction 0.5 --speed 0.1"), 2);
+  EXPECT_EQ(run("collide --d1 0.005 --density 2500"), 2);
+}
