@@ -480,13 +480,18 @@ void check(const CaseSpec& c) {
                         std::pair{"domain.width", c.domain.width}})
     if (!(v >= min_lw))
       bad(key, num(v),
-          fmt::format("must be >= {} intruder diameters (max of 1 + 2 d_max/d_i = {} and, with "
-                      "the controller on, 2 * controller.exclusion_radius = {})",
-                      lim(min_lw), lim(1 + 2 * dmax / di), lim(excl)));
+          c.controller.gain > 0
+              ? fmt::format("must be >= {} intruder diameters (the larger of 1 + 2 d_max/d_i = {} "
+                            "and 2 * controller.exclusion_radius = {})",
+                            lim(min_lw), lim(1 + 2 * dmax / di), lim(excl))
+              : fmt::format("must be >= {} intruder diameters (1 + 2 d_max/d_i: the intruder and "
+                            "a shell of the largest bed particles; controller off)",
+                            lim(min_lw)));
   const double min_h = std::max(1.0, excl) + 4 * dmax / di;
   if (!(c.domain.height >= min_h))
     bad("domain.height", num(c.domain.height),
-        fmt::format("must be >= {} intruder diameters (max(1, 2 * exclusion_radius) + 4 d_max/d_i)",
+        fmt::format("must be >= {} intruder diameters (max(1, 2 * controller.exclusion_radius "
+                    "if the controller is on) + 4 d_max/d_i)",
                     lim(min_h)));
 
   positive("run.time_step", c.run.time_step, "s");

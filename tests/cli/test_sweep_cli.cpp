@@ -1,0 +1,267 @@
+// `granlift sweep`: the real binary with a stand-in runner (GRANLIFT_RUNNER,
+// a shell script playing `granlift run`): bad arguments (exit 2), dry run,
+// a full sweep, failures (exit 1), --gather-only, the default runner being
+// the binary itself, and a real kill-and-restart of the sweep process.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepRun {
+  int rc = -1;
+  std::string out;  // stdout + stderr
+};
+
+SweepRun sh(const std::string& cmd) {
+  SweepRun r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+SweepRun sweep(const std::string& args, const fs::path& runner = {}) {
+  std::string env = runner.empty() ? "env -u GRANLIFT_RUNNER " : "GRANLIFT_RUNNER=" + q(runner) + " ";
+  return sh(env + q(GRANLIFT_BINARY) + " sweep " + args);
+}
+
+fs::path sweep_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("granlift_sweep_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Appends "<case> <fresh|resume>" to DIR/calls.txt, then runs `body`.
+fs::path stand_in(const fs::path& dir, const std::string& body) {
+  const fs::path p = dir / "runner.sh";
+  std::ofstream(p) << "#!/bin/sh\nout=\"$4\"; case=$(basename \"$out\"); mode=fresh\n"
+                      "[ \"$5\" = --resume ] && mode=resume\n"
+                      "echo \"$case $mode\" >> \"$out/../../calls.txt\"\n"
+                   << body << "\n";
+  fs::permissions(p, fs::perms::owner_all);
+  return p;
+}
+
+const char* kSummary =
+    "printf '{\"case\": {\"flow\": {\"slip_velocity\": 0.1}}, \"measure\": {\"lift\": {\"mean\": 0.05, "
+    "\"sem\": 0.01}}, \"scaled\": {\"lift\": 0.5}}' > \"$out/summary.json\"\n";
+
+fs::path study_file(const fs::path& dir, int n) {
+  std::string values;
+  for (int i = 0; i < n; ++i) values += (i ? ", " : "") + std::to_string(i);
+  const fs::path p = dir / "study.toml";
+  std::ofstream(p) << "[base]\nintruder.size_ratio = 1\n[[axis]]\nkey = \"flow.slip_velocity_scaled\"\n"
+                      "values = [" << values << "]\n";
+  return p;
+}
+
+std::vector<std::string> read_lines(const fs::path& p) {
+  std::vector<std::string> out;
+  std::ifstream in(p);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "output: " << (text)
+
+}  // namespace
+
+TEST(SweepCli, BadArgumentsExitTwoNamingTheFlag) {
+  const auto dir = sweep_dir("args");
+  const auto study = study_file(dir, 2);
+  auto r = sweep("");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "study");
+  r = sweep(q(study) + " --out " + q(dir / "o") + " --jobs 0");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "--jobs");
+  r = sweep(q(study) + " --out " + q(dir / "o") + " --jobs two");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "--jobs");
+  r = sweep(q(study));
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "--out");
+  r = sweep(q(study) + " --dry-run --rate -1");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "--rate");
+  r = sweep(q(study) + " --out x --dry-run --gather-only");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "--gather-only");
+  r = sweep(q(dir / "missing.toml") + " --dry-run");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "cannot read study file");
+  std::ofstream(dir / "bad.toml") << "[[axis]]\nkey = \"flow.pressure\"\nvalues = [-5]\n";
+  r = sweep(q(dir / "bad.toml") + " --dry-run");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_HAS(r.out, "flow.pressure = -5: must be > 0 (Pa)");
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(SweepCli, DryRunListsTheExampleStudyAndRunsNothing) {
+  const auto dir = sweep_dir("dry");
+  const auto r = sweep(q(fs::path(GRANLIFT_TEST_SOURCE_DIR) / "examples/small-study.toml") +
+                       " --out " + q(dir / "o") + " --dry-run");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "5 cases");
+  EXPECT_HAS(r.out, "size_ratio=1__slip_velocity_scaled=0.5__height=20__");
+  EXPECT_HAS(r.out, "total: 5 cases");
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  // The full paper study expands too.
+  const auto p = sweep(q(fs::path(GRANLIFT_TEST_SOURCE_DIR) / "examples/paper-study.toml") + " --dry-run");
+  EXPECT_EQ(p.rc, 0) << p.out;
+  EXPECT_HAS(p.out, "total: ");
+}
+
+TEST(SweepCli, RunsGathersAndGatherOnlyRewritesResults) {
+  const auto dir = sweep_dir("run");
+  const auto runner = stand_in(dir, kSummary);
+  const auto out = dir / "o";
+  auto r = sweep(q(study_file(dir, 3)) + " --out " + q(out) + " --jobs 2", runner);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "3/3 done");
+  EXPECT_HAS(r.out, "results.csv: 3 rows, 3 with results");
+  auto rows = read_lines(out / "results.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].rfind("name,status,groups,", 0), 0u);
+  EXPECT_HAS(rows[0], "measure.lift.mean");
+  EXPECT_HAS(rows[1], ",done,main,");
+  fs::remove(out / "results.csv");
+  r = sweep(q(dir / "study.toml") + " --out " + q(out) + " --gather-only", runner);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(read_lines(out / "results.csv"), rows);
+  EXPECT_EQ(read_lines(out / "calls.txt").size(), 3u);  // nothing re-run
+  // A second full sweep skips everything.
+  r = sweep(q(dir / "study.toml") + " --out " + q(out), runner);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "3 finished already");
+  EXPECT_EQ(read_lines(out / "calls.txt").size(), 3u);
+}
+
+TEST(SweepCli, FailedCasesGiveExitOneAndTheLogPath) {
+  const auto dir = sweep_dir("fail");
+  const auto runner = stand_in(dir, "echo 'simulated crash' >&2; exit 3\n");
+  const auto r = sweep(q(study_file(dir, 2)) + " --out " + q(dir / "o"), runner);
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_HAS(r.out, "FAILED");
+  EXPECT_HAS(r.out, "exit 3 (log: ");
+  EXPECT_HAS(r.out, "log.txt");
+  EXPECT_HAS(r.out, "2 failed");
+  const auto rows = read_lines(dir / "o" / "results.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_HAS(rows[1], ",failed,");
+}
+
+TEST(SweepCli, EndToEndWithTheRealRunner) {
+  // No GRANLIFT_RUNNER: the sweep runs this binary's own `granlift run` on
+  // tiny cases (128 particles, 400 steps: well under a second each).
+  const auto dir = sweep_dir("self");
+  std::ofstream(dir / "tiny.toml") << R"(
+[base]
+intruder.size_ratio = 1
+controller.gain = 0
+domain.length = 4
+domain.width = 4
+domain.height = 6
+run.pressure_time = 0.001
+run.settle_time = 0.001
+run.measure_time = 0.002
+run.sample_interval = 0.001
+output.checkpoint_interval = 0
+[[axis]]
+key = "flow.slip_velocity_scaled"
+values = [0, 1]
+)";
+  const auto r = sh("timeout 300 env -u GRANLIFT_RUNNER " + q(GRANLIFT_BINARY) + " sweep " +
+                    q(dir / "tiny.toml") + " --out " + q(dir / "o") + " --jobs 2");
+  std::vector<fs::path> logs;
+  for (const auto& e : fs::directory_iterator(dir / "o" / "cases")) logs.push_back(e.path() / "log.txt");
+  ASSERT_EQ(logs.size(), 2u);
+  const auto lines = read_lines(logs[0]);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_HAS(lines[0], fs::canonical(GRANLIFT_BINARY).string() + " run ");
+  EXPECT_HAS(lines[0], "case.toml --out ");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  const auto rows = read_lines(dir / "o" / "results.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_HAS(rows[0], "case.flow.slip_velocity_scaled");
+  EXPECT_HAS(rows[0], "measure.lift.mean");
+  EXPECT_HAS(rows[1], ",done,");
+  EXPECT_HAS(rows[2], ",done,");
+}
+
+TEST(SweepCli, KillTheSweepThenRestartIt) {
+  const auto dir = sweep_dir("kill");
+  const auto runner = stand_in(dir, "touch \"$out/checkpoint.bin\"\nsleep 0.5\n" + std::string(kSummary));
+  const auto study = study_file(dir, 4);
+  const auto out = dir / "o";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::setenv("GRANLIFT_RUNNER", runner.c_str(), 1);
+    ::execl(GRANLIFT_BINARY, GRANLIFT_BINARY, "sweep", study.c_str(), "--out", out.c_str(), "--jobs",
+            "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill it once the first case is done and the second one is running.
+  auto calls = [&] { return read_lines(out / "calls.txt"); };
+  auto summaries = [&] {
+    int n = 0;
+    if (fs::exists(out / "cases"))
+      for (const auto& e : fs::directory_iterator(out / "cases")) n += fs::exists(e.path() / "summary.json");
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!(summaries() == 1 && calls().size() == 2) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(calls().size(), 2u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let it checkpoint
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // an orphan would finish by now
+  EXPECT_EQ(summaries(), 1);
+  const auto before = calls();
+
+  const auto r = sweep(q(study) + " --out " + q(out) + " --jobs 1", runner);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "1 finished already, 1 to resume, 2 to start");
+  const auto after = calls();
+  ASSERT_EQ(after.size(), 5u);
+  std::map<std::string, std::string> mode;
+  for (const auto& l : after) {
+    const auto sp = l.find(' ');
+    mode[l.substr(0, sp)] += (mode[l.substr(0, sp)].empty() ? "" : ",") + l.substr(sp + 1);
+  }
+  const std::string first = before[0].substr(0, before[0].find(' '));
+  const std::string killed = before[1].substr(0, before[1].find(' '));
+  EXPECT_EQ(mode[first], "fresh");           // finished: not re-run
+  EXPECT_EQ(mode[killed], "fresh,resume");   // killed: resumed
+  EXPECT_EQ(mode.size(), 4u);
+  EXPECT_EQ(read_lines(out / "results.csv").size(), 5u);
+}
