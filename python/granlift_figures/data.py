@@ -39,10 +39,12 @@ def to_float(text):
 def read_csv(path):
     """(header, list of dict rows); '#' comment lines are skipped."""
     try:
-        with open(path, newline="") as f:
+        with open(path, newline="", encoding="utf-8-sig") as f:
             lines = [ln for ln in f if not ln.lstrip().startswith("#")]
     except OSError as e:
         raise DataError("cannot read %s: %s" % (path, e.strerror or e))
+    except UnicodeDecodeError as e:
+        raise DataError("%s: not a text (UTF-8) CSV file: %s" % (path, e))
     if not lines or not lines[0].strip():
         raise DataError("%s: empty file (no header line)" % path)
     reader = csv.DictReader(lines)
