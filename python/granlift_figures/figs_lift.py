@@ -106,7 +106,7 @@ def fig4(ctx):
                       label=style.set_label(s.key, vary), lw=0.6, ls="-")
         ax.set_xlim(umin - pad, umax + pad)
         ax.set_xlabel(LABEL_US)
-        panel_letter(ax, letter, x=0.02, y=0.9)
+        panel_letter(ax, letter, x=0.0, y=1.02)
         if sets:
             ax.legend(loc="upper right")
         else:
