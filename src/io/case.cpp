@@ -134,6 +134,17 @@ const std::vector<KeyDef>& keys() {
                        }});
     v.push_back(GL_REAL(output, checkpoint_interval, output, "simulated s, 0 = off"));
     v.push_back(GL_REAL(output, snapshot_interval, output, "simulated s, 0 = off"));
+    v.push_back(KeyDef{"output", "surface_bins", Kind::Integer,
+                       "about this many equal-area bins on the intruder surface (stress maps)", {},
+                       [](const CaseSpec& c) -> Value {
+                         return static_cast<std::int64_t>(c.output.surface_bins);
+                       },
+                       [](CaseSpec& c, const Value& v) {
+                         // Clamped so that a huge value fails validation, not wraps.
+                         c.output.surface_bins = static_cast<int>(std::clamp<std::int64_t>(
+                             std::get<std::int64_t>(v), -1, 1 << 30));
+                       }});
+    v.push_back(GL_REAL(output, field_bin, output, "in d, xz bin size of the flow field"));
     return v;
   }();
   return k;
@@ -513,6 +524,12 @@ void check(const CaseSpec& c) {
     bad("run.seed", std::to_string(c.run.seed), "must be in [0, 2^63)");
   nonneg("output.checkpoint_interval", c.output.checkpoint_interval, "simulated s; 0 = off");
   nonneg("output.snapshot_interval", c.output.snapshot_interval, "simulated s; 0 = off");
+  // At least 2 polar bands x 4 azimuthal sectors; the upper bound keeps the
+  // map's memory and the CSV small (a bin must still see many contacts).
+  if (c.output.surface_bins < 8 || c.output.surface_bins > 100000)
+    bad("output.surface_bins", std::to_string(c.output.surface_bins), "must be in [8, 100000]");
+  if (!(c.output.field_bin >= 0.05 && c.output.field_bin <= 10))
+    bad("output.field_bin", num(c.output.field_bin), "must be in [0.05, 10] bed diameters d");
 
   // Hertz contacts need a fraction of the Rayleigh time of the smallest
   // particle: t_R = pi r_min sqrt(rho/G) / (0.1631 nu + 0.8766).

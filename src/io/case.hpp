@@ -69,6 +69,11 @@ struct RunSpec {
 struct OutputSpec {
   double checkpoint_interval = 0.5;  // simulated s; 0 = off
   double snapshot_interval = 0.0;    // simulated s; 0 = off
+  // Microstructure (issue 6): equal-area bins on the intruder surface for
+  // the contact-stress maps (about this many; see measure/surface_map.hpp)
+  // and the xz bin size of the flow field, in bed diameters d.
+  int surface_bins = 400;
+  double field_bin = 0.5;
 };
 
 struct CaseSpec {
