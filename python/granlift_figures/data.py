@@ -133,11 +133,13 @@ class Row:
     # --- scales (paper Sec. 3.1) ---
     @property
     def force_scale(self):
-        return self.pressure * (self.d_i + self.d) ** 2 / 4.0
+        v = self.num("derived.lift_scale")
+        return v if v > 0 else self.pressure * (self.d_i + self.d) ** 2 / 4.0
 
     @property
     def velocity_scale(self):
-        return self.shear_rate * (self.d_i + self.d)
+        v = self.num("derived.slip_scale")
+        return v if v > 0 else self.shear_rate * (self.d_i + self.d)
 
     @property
     def slip_scaled(self):

@@ -10,16 +10,12 @@ from .data import DataError
 from .registry import Skip, figure
 
 
-def _release_time(t, phase):
-    """Start of the last phase in the series (the measurement phase, when a
-    free intruder is let go); the first sample when there is no phase."""
-    if not phase:
-        return t[0]
-    last = phase[-1]
-    i = len(phase) - 1
-    while i > 0 and phase[i - 1] == last:
-        i -= 1
-    return t[i]
+def _release_index(z):
+    """Index of the release: the last sample before z_i first changes (a
+    held intruder has exactly constant z_i); 0 for an intruder free from
+    the start."""
+    moved = np.nonzero(z != z[0])[0]
+    return max(int(moved[0]) - 1, 0) if len(moved) else 0
 
 
 @figure("fig3", "free-intruder trajectories z_i/(d_i+d) vs t per u*_s,0")
@@ -42,16 +38,13 @@ def fig3(ctx):
             continue
         t, z = ts["time"], ts["intruder_z"]
         ok = np.isfinite(t) & np.isfinite(z)
-        phase = [p for p, k in zip(ts.get("phase", []), ok) if k]
         t, z = t[ok], z[ok]
         if len(t) < 2:
             ctx.note("fig3: case %s left out (fewer than 2 samples)" % r.name)
             continue
-        t0 = _release_time(t, phase)
-        keep = t >= t0
-        i0 = int(np.argmax(keep))
+        i0 = _release_index(z)
         scale = r.d_i + r.d
-        tracks.append((r.slip_scaled, t[keep] - t0, (z[keep] - z[i0]) / scale))
+        tracks.append((r.slip_scaled, t[i0:] - t[i0], (z[i0:] - z[i0]) / scale))
     if not tracks:
         raise Skip("no readable timeseries.csv (time, intruder_z) for the free_z cases")
     tracks.sort(key=lambda x: x[0])

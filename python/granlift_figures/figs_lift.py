@@ -226,9 +226,9 @@ def fig12a(ctx):
     free = [s for s in sets if s.key.rotation == "free"]
     if free:
         s = free[0].finite("slip_scaled")
+        g = s.col("shear_rate")
         w = np.array([r.num("measure.angular_velocity.mean") for r in s.rows])
         we = np.array([r.num("measure.angular_velocity.sem", 0.0) for r in s.rows])
-        g = s.col("shear_rate")
         ok = np.isfinite(w)
         if ok.any():
             ins, _ = place_inset(ax, px, py, w=0.4, h=0.38)
@@ -263,6 +263,11 @@ def figA1(ctx):
     k = s.col("spring_stiffness")
     z = np.array([r.num("measure.intruder_z.mean") for r in s.rows])
     ze = np.array([r.num("measure.intruder_z.sem", 0.0) for r in s.rows])
+    # measure.spring_lift (k <z_i>, from the run) when the table has it.
+    fs = np.array([r.num("measure.spring_lift.mean") for r in s.rows])
+    fse = np.array([r.num("measure.spring_lift.sem") for r in s.rows])
+    fs = np.where(np.isfinite(fs), fs, k * z)
+    fse = np.where(np.isfinite(fse), fse, k * ze)
     fig, ax = new_figure(height=2.6)
     style.zero_line(ax)
     direct = st.base_set()
@@ -274,7 +279,7 @@ def figA1(ctx):
     lab = r"virtual spring, $k\,z_\mathrm{i,s}$"
     if np.allclose(k, k[0]):
         lab += r" ($k=%s$ N/m)" % style.fmt_num(k[0])
-    errorbars(ax, s.col("slip"), k * z, k * ze, style.BLUE, "s", label=lab,
+    errorbars(ax, s.col("slip"), fs, fse, style.BLUE, "s", label=lab,
               lw=0.6, ls="-")
     ax.set_xlabel(LABEL_US)
     ax.set_ylabel(LABEL_FL)

@@ -298,6 +298,15 @@ class Units(unittest.TestCase):
             u = base.col("slip")
             self.assertTrue((u[1:] >= u[:-1]).all())
 
+    def test_release_index(self):
+        import numpy as np
+        from granlift_figures.figs_free import _release_index
+        held = np.array([0.0, 0.0, 0.0, 0.001, 0.003])
+        self.assertEqual(_release_index(held), 2)
+        free = np.array([0.0, 1e-6, 3e-6])
+        self.assertEqual(_release_index(free), 0)
+        self.assertEqual(_release_index(np.zeros(4)), 0)
+
     def test_registry_order_and_names(self):
         from granlift_figures.registry import all_figures
         self.assertEqual(list(all_figures()), FIGURES)
