@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <numbers>
 
 #include "fluid/fluid.hpp"
@@ -50,93 +49,83 @@ double pressure_error(const gf::Problem& p, const gf::Result& r) {
   return emax / pmax;
 }
 
-// Two grids solved once for the whole suite (n_theta = 8 and 12; 2 s + 20 s).
-class FluidStokes : public ::testing::Test {
- protected:
-  struct Shared {
-    gf::Problem coarse = stokes_case(8), fine = stokes_case(12);
-    gf::Result rc, rf;
-  };
-  static void SetUpTestSuite() {
-    shared_ = std::make_unique<Shared>();
-    shared_->rc = gf::solve(shared_->coarse);
-    shared_->rf = gf::solve(shared_->fine);
-  }
-  static void TearDownTestSuite() { shared_.reset(); }
-  static std::unique_ptr<Shared> shared_;
+// ctest runs every TEST in its own process, so the checks that share the two
+// solves (n_theta = 8 and 12; ~2 s + ~20 s) are one TEST with one block each.
+struct Shared {
+  gf::Problem coarse = stokes_case(8), fine = stokes_case(12);
+  gf::Result rc, rf;
 };
-std::unique_ptr<FluidStokes::Shared> FluidStokes::shared_;
 }  // namespace
 
-TEST_F(FluidStokes, DragWithinOnePercentOfStokes) {
-  const gf::Problem& p = shared_->fine;
-  const double exact = -6.0 * kPi * p.viscosity * p.radius * p.slip_velocity;
-  std::printf("drag %.6g N, exact %.6g N, rel. error %.2e (%.1f s, %.3f GB est.)\n", shared_->rf.drag, exact,
-              rel(shared_->rf.drag, exact), shared_->rf.seconds, shared_->rf.estimate.memory_bytes / 1e9);
-  EXPECT_LT(rel(shared_->rf.drag, exact), 0.01);
-}
-
-TEST_F(FluidStokes, TorqueWithinTwoPercent) {
-  const gf::Problem& p = shared_->fine;
-  const double exact = 4.0 * kPi * p.viscosity * std::pow(p.radius, 3) * p.shear_rate;
-  std::printf("torque %.6g N m, exact %.6g, rel. error %.2e\n", shared_->rf.torque_y, exact,
-              rel(shared_->rf.torque_y, exact));
-  EXPECT_LT(rel(shared_->rf.torque_y, exact), 0.02);
-}
-
-TEST_F(FluidStokes, LiftVanishesBySymmetry) {
-  // The grid maps onto itself under x -> -x and z -> -z; Stokes flow then
-  // has F_z = 0 to round-off, whatever the resolution.
-  for (const gf::Result* r : {&shared_->rc, &shared_->rf}) {
-    std::printf("|F_z/F_x| = %.2e\n", std::abs(r->lift / r->drag));
-    EXPECT_LT(std::abs(r->lift) / std::abs(r->drag), 1e-10);
+TEST(FluidStokes, ExactStokesChecksOnTwoGrids) {
+  Shared sh;
+  sh.rc = gf::solve(sh.coarse);
+  sh.rf = gf::solve(sh.fine);
+  const gf::Problem& p = sh.fine;
+  const gf::Result& rf = sh.rf;
+  {
+    SCOPED_TRACE("drag within 1% of -6 pi eta a u_s");
+    const double exact = -6.0 * kPi * p.viscosity * p.radius * p.slip_velocity;
+    std::printf("drag %.6g N, exact %.6g N, rel. error %.2e (%.1f s, %.3f GB est.)\n", rf.drag, exact,
+                rel(rf.drag, exact), rf.seconds, rf.estimate.memory_bytes / 1e9);
+    EXPECT_LT(rel(rf.drag, exact), 0.01);
   }
-}
-
-TEST_F(FluidStokes, SurfacePressureWithinThreePercent) {
-  const double e = pressure_error(shared_->fine, shared_->rf);
-  std::printf("surface pressure max error %.3f of max |P - P0|\n", e);
-  EXPECT_LT(e, 0.03);
-}
-
-TEST_F(FluidStokes, SurfacePressureConverges) {
-  // Grids n_theta = 8 -> 12 (h ratio 1.5). Measured order 1.67 (2026-12-13):
-  // the wall values are extrapolated from cell centres and the pole rows are
-  // first order, so the spec's "second order" is NOT reached; the test holds
-  // the measured behaviour (>= 1.5) so that a regression fails.
-  const double e1 = pressure_error(shared_->coarse, shared_->rc);
-  const double e2 = pressure_error(shared_->fine, shared_->rf);
-  const double order = std::log(e1 / e2) / std::log(12.0 / 8.0);
-  std::printf("pressure error %.4f -> %.4f, observed order %.2f\n", e1, e2, order);
-  EXPECT_GT(order, 1.5);
-}
-
-TEST_F(FluidStokes, LeadingHemisphereLift) {
-  const gf::Problem& p = shared_->fine;
-  const double exact = kPi * p.viscosity * p.shear_rate * p.radius * p.radius;  // 0.0687 N
-  std::printf("F_LH %.6g N, exact %.6g, rel. error %.2e; F_(P>0) %.6g N\n",
-              shared_->rf.lift_leading_hemisphere, exact, rel(shared_->rf.lift_leading_hemisphere, exact),
-              shared_->rf.lift_positive_pressure);
-  EXPECT_LT(rel(shared_->rf.lift_leading_hemisphere, exact), 0.01);
-}
-
-TEST_F(FluidStokes, SurfaceMapIsConsistent) {
-  // Full sphere (mirrored half), areas sum to 4 pi a^2, sigma_z = P_z + tau_z,
-  // and the map integrates to the reported lift.
-  const gf::Problem& p = shared_->fine;
-  const auto& s = shared_->rf.surface;
-  const auto& g = *p.grid_size;
-  ASSERT_EQ(s.size(), static_cast<size_t>(2 * g.n_theta * g.n_phi));
-  double area = 0, fz = 0;
-  for (const auto& c : s) {
-    area += c.area;
-    fz += c.sigma_z * c.area;
-    EXPECT_NEAR(c.sigma_z, c.P_z + c.tau_z, 1e-9 * (std::abs(c.P_z) + 1.0));
-    EXPECT_NEAR(c.nx * c.nx + c.ny * c.ny + c.nz * c.nz, 1.0, 1e-12);
+  {
+    SCOPED_TRACE("torque within 2% of 4 pi eta a^3 gamma0");
+    const double exact = 4.0 * kPi * p.viscosity * std::pow(p.radius, 3) * p.shear_rate;
+    std::printf("torque %.6g N m, exact %.6g, rel. error %.2e\n", rf.torque_y, exact, rel(rf.torque_y, exact));
+    EXPECT_LT(rel(rf.torque_y, exact), 0.02);
   }
-  EXPECT_NEAR(area, 4.0 * kPi * p.radius * p.radius, 1e-12);
-  EXPECT_NEAR(fz, shared_->rf.lift, 1e-9);
-  EXPECT_FALSE(shared_->rf.field.empty());
+  {
+    // The grid maps onto itself under x -> -x and z -> -z; Stokes flow then
+    // has F_z = 0 to round-off, whatever the resolution.
+    SCOPED_TRACE("lift vanishes by symmetry");
+    for (const gf::Result* r : {&sh.rc, &sh.rf}) {
+      std::printf("|F_z/F_x| = %.2e\n", std::abs(r->lift / r->drag));
+      EXPECT_LT(std::abs(r->lift) / std::abs(r->drag), 1e-10);
+    }
+  }
+  {
+    SCOPED_TRACE("surface pressure within 3% and converging");
+    const double e1 = pressure_error(sh.coarse, sh.rc), e2 = pressure_error(sh.fine, sh.rf);
+    // Grids n_theta = 8 -> 12 (h ratio 1.5). Measured order 1.66 (2026-12-13):
+    // the wall vorticity and the pole rows are first order, so the spec's
+    // "second order" is NOT reached; the bound holds the measured behaviour
+    // (>= 1.5) so that a regression fails.
+    const double order = std::log(e1 / e2) / std::log(12.0 / 8.0);
+    std::printf("surface pressure max error %.4f -> %.4f of max |P - P0|, observed order %.2f\n", e1, e2,
+                order);
+    EXPECT_LT(e2, 0.03);
+    EXPECT_GT(order, 1.5);
+  }
+  {
+    SCOPED_TRACE("leading-hemisphere lift within 1% of pi eta gamma0 a^2");
+    const double exact = kPi * p.viscosity * p.shear_rate * p.radius * p.radius;  // 0.0687 N
+    std::printf("F_LH %.6g N, exact %.6g, rel. error %.2e; F_(P>0) %.6g N\n", rf.lift_leading_hemisphere,
+                exact, rel(rf.lift_leading_hemisphere, exact), rf.lift_positive_pressure);
+    EXPECT_LT(rel(rf.lift_leading_hemisphere, exact), 0.01);
+    // (P>0, tau=0) lift at u*_s = 2, P0 = 1000 Pa: 0.0654 N (physics-methods
+    // Sec. 5 table). The P > 0 region is resolved cell by cell: 5%.
+    EXPECT_LT(rel(rf.lift_positive_pressure, 0.0654), 0.05);
+  }
+  {
+    // Full sphere (mirrored half), areas sum to 4 pi a^2, sigma_z = P_z +
+    // tau_z, and the map integrates to the reported lift.
+    SCOPED_TRACE("surface map consistent");
+    const auto& s = rf.surface;
+    const auto& g = *p.grid_size;
+    ASSERT_EQ(s.size(), static_cast<size_t>(2 * g.n_theta * g.n_phi));
+    double area = 0, fz = 0;
+    for (const auto& c : s) {
+      area += c.area;
+      fz += c.sigma_z * c.area;
+      EXPECT_NEAR(c.sigma_z, c.P_z + c.tau_z, 1e-9 * (std::abs(c.P_z) + 1.0));
+      EXPECT_NEAR(c.nx * c.nx + c.ny * c.ny + c.nz * c.nz, 1.0, 1e-12);
+    }
+    EXPECT_NEAR(area, 4.0 * kPi * p.radius * p.radius, 1e-12);
+    EXPECT_NEAR(fz, rf.lift, 1e-9);
+    EXPECT_FALSE(rf.field.empty());
+  }
 }
 
 TEST(FluidStokesFreeSlip, DragWithinOnePercent) {
