@@ -1,0 +1,261 @@
+#include "measure/flow_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+
+#include "contact/hertz_mindlin.hpp"
+
+namespace granlift::measure {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr std::uint8_t kBed = static_cast<std::uint8_t>(Kind::Bed);
+// Bins with less material than this packing fraction count as empty for
+// pathlines (inside the intruder or a void behind it).
+constexpr double kEmpty = 0.02;
+}  // namespace
+
+FlowField::FlowField(const FlowFieldSettings& s) : s_(s) {
+  if (!(s.bin > 0 && s.length > 0 && s.half_height > 0 && s.slab_half_width > 0))
+    throw std::invalid_argument("FlowField: bin, length, half_height and slab width must be > 0");
+  // x: whole periodic length, bins of nearly `bin` that tile it exactly.
+  nx_ = std::max(1, static_cast<int>(std::lround(s.length / s.bin)));
+  dx_ = s.length / nx_;
+  // z: an even number of bins of exactly `bin`, symmetric about z_i = 0.
+  nz_ = 2 * std::max(1, static_cast<int>(std::ceil(s.half_height / s.bin)));
+  dz_ = s.bin;
+  const std::size_t n = static_cast<std::size_t>(nx_) * nz_;
+  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_}) v->assign(n, 0.0);
+  // Unit-sphere lattice: cell centres of an 8^3 grid on [-1, 1]^3 inside
+  // the sphere (256 points, each 1/M of the volume; symmetric about the
+  // centre, no layer on the centre planes).
+  const int m = 8;
+  const double h = 2.0 / m;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k) {
+        const double a = (i + 0.5) * h - 1, b = (j + 0.5) * h - 1, c = (k + 0.5) * h - 1;
+        if (a * a + b * b + c * c <= 1.0) lattice_.push_back({a, b, c});
+      }
+}
+
+void FlowField::sample(const Particles& p, const Box& box, const neighbor::VerletList& list,
+                       const contact::MaterialTable& materials, std::size_t I) {
+  const std::size_t n = p.size();
+  const double xi = p.x[I], yi = p.y[I], zi = p.z[I], vix = p.vx[I], viz = p.vz[I];
+  const double slab = s_.slab_half_width;
+  in_slab_.assign(n, 0);
+  w_scratch_.assign(n, 0.0);
+  for (std::size_t q = 0; q < n; ++q)
+    if (p.kind[q] == kBed && std::abs(box.minimum_image(p.y[q] - yi, 1)) < slab + p.radius[q])
+      in_slab_[q] = 1;
+
+  // Per-particle trace virial sum_c r_pc . f_c = -c_p F_n (see header).
+  auto pair = [&](std::size_t i, std::size_t j, const double* hist, bool add_i) {
+    contact::PairState st;
+    st.dx = box.minimum_image(p.x[i] - p.x[j], 0);
+    st.dy = box.minimum_image(p.y[i] - p.y[j], 1);
+    st.dz = box.minimum_image(p.z[i] - p.z[j], 2);
+    st.ri = p.radius[i];
+    st.rj = p.radius[j];
+    st.vx = p.vx[i] - p.vx[j];
+    st.vy = p.vy[i] - p.vy[j];
+    st.vz = p.vz[i] - p.vz[j];
+    st.wix = p.wx[i]; st.wiy = p.wy[i]; st.wiz = p.wz[i];
+    st.wjx = p.wx[j]; st.wjy = p.wy[j]; st.wjz = p.wz[j];
+    st.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
+    if (!(st.inv_mass_sum > 0)) return;  // two prescribed bodies: no force law
+    double shear[3] = {hist[0], hist[1], hist[2]};  // a copy: the run's history is untouched
+    contact::PairForce f;
+    if (!contact::hertz_mindlin(st, materials.pair(p.material[i], p.material[j]), 0.0, shear, f))
+      return;
+    if (add_i) w_scratch_[i] += -(st.ri - 0.5 * f.overlap) * f.fn;
+    w_scratch_[j] += -(st.rj - 0.5 * f.overlap) * f.fn;
+  };
+  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
+      const std::uint32_t j = list.partner[k];
+      if (in_slab_[i] || in_slab_[j]) pair(i, j, &list.history[3 * k], true);
+    }
+  for (std::size_t k = 0; k < list.tracked_i.size(); ++k) {
+    const std::uint32_t j = list.tracked_j[k];
+    if (in_slab_[j]) pair(list.tracked_i[k], j, &list.tracked_history[3 * k], false);
+  }
+
+  // Share each sphere's volume, mass, momentum and virial among the bins.
+  const double q = 1.0 / static_cast<double>(lattice_.size());
+  const double x0 = -0.5 * s_.length, z0 = -0.5 * nz_ * dz_;
+  std::vector<std::uint8_t> touched(vol_.size(), 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!in_slab_[a]) continue;
+    const double r = p.radius[a];
+    const double V = 4.0 / 3.0 * kPi * r * r * r;
+    const double m = p.mass[a];
+    const double u = p.vx[a] - vix, w = p.vz[a] - viz;
+    const double W = w_scratch_[a];
+    const double rx = box.minimum_image(p.x[a] - xi, 0);
+    const double ry = box.minimum_image(p.y[a] - yi, 1);
+    const double rz = p.z[a] - zi;
+    for (const auto& l : lattice_) {
+      if (std::abs(ry + r * l[1]) > slab) continue;
+      const double x = box.minimum_image(rx + r * l[0], 0);
+      int ix = static_cast<int>(std::floor((x - x0) / dx_));
+      ix = ((ix % nx_) + nx_) % nx_;
+      const int iz = static_cast<int>(std::floor((rz + r * l[2] - z0) / dz_));
+      if (iz < 0 || iz >= nz_) continue;
+      const std::size_t b = static_cast<std::size_t>(iz) * nx_ + ix;
+      vol_[b] += q * V;
+      mass_[b] += q * m;
+      mu_[b] += q * m * u;
+      mw_[b] += q * m * w;
+      virial_[b] += q * W;
+      touched[b] = 1;
+    }
+  }
+  for (std::size_t b = 0; b < touched.size(); ++b) seen_[b] += touched[b];
+  ++samples_;
+}
+
+std::vector<FieldBin> FlowField::bins() const {
+  std::vector<FieldBin> out(vol_.size());
+  const double Vb = dx_ * dz_ * 2.0 * s_.slab_half_width;
+  const double S = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
+  for (int iz = 0; iz < nz_; ++iz)
+    for (int ix = 0; ix < nx_; ++ix) {
+      const std::size_t b = static_cast<std::size_t>(iz) * nx_ + ix;
+      auto& o = out[b];
+      o.x = -0.5 * s_.length + (ix + 0.5) * dx_;
+      o.z = -0.5 * nz_ * dz_ + (iz + 0.5) * dz_;
+      if (mass_[b] > 0) {
+        o.u = mu_[b] / mass_[b];
+        o.w = mw_[b] / mass_[b];
+      }
+      o.packing_fraction = vol_[b] / (Vb * S);
+      o.pressure = -virial_[b] / (3.0 * Vb * S);
+      o.samples = static_cast<std::uint64_t>(seen_[b]);
+    }
+  return out;
+}
+
+bool FlowField::velocity_at(double x, double z, double& u, double& w) const {
+  // Bilinear between bin centres; periodic in x.
+  const double Vb = dx_ * dz_ * 2.0 * s_.slab_half_width;
+  const double S = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
+  const double fx = (x + 0.5 * s_.length) / dx_ - 0.5;
+  const double fz = (z + 0.5 * nz_ * dz_) / dz_ - 0.5;
+  const int ix0 = static_cast<int>(std::floor(fx)), iz0 = static_cast<int>(std::floor(fz));
+  if (iz0 < 0 || iz0 + 1 >= nz_) return false;
+  const double tx = fx - ix0, tz = fz - iz0;
+  u = w = 0;
+  for (int a = 0; a < 2; ++a)
+    for (int c = 0; c < 2; ++c) {
+      const int ix = (((ix0 + a) % nx_) + nx_) % nx_;
+      const std::size_t b = static_cast<std::size_t>(iz0 + c) * nx_ + ix;
+      if (!(mass_[b] > 0) || vol_[b] / (Vb * S) < kEmpty) return false;
+      const double wt = (a ? tx : 1 - tx) * (c ? tz : 1 - tz);
+      u += wt * mu_[b] / mass_[b];
+      w += wt * mw_[b] / mass_[b];
+    }
+  return true;
+}
+
+std::vector<PathPoint> FlowField::pathlines(double spacing, double z_max, double t_max,
+                                            double dt) const {
+  std::vector<PathPoint> out;
+  if (samples_ == 0 || !(spacing > 0) || !(dt > 0)) return out;
+  const double L = s_.length;
+  const int sub = 4;  // RK4 steps per output point
+  const double h = dt / sub;
+  int line = 0;
+  const int nseed = static_cast<int>(std::floor(z_max / spacing));
+  for (int k = -nseed; k <= nseed; ++k) {
+    const double zs = k * spacing;
+    double u, w;
+    if (!velocity_at(-0.5 * L, zs, u, w) || u == 0) continue;
+    const double dir = u > 0 ? 1.0 : -1.0;
+    double x = -0.5 * L * dir, z = zs, t = 0;
+    out.push_back({line, t, x, z});
+    bool alive = true;
+    while (alive && t < t_max) {
+      for (int s = 0; s < sub && alive; ++s) {
+        double u1, w1, u2, w2, u3, w3, u4, w4;
+        alive = velocity_at(x, z, u1, w1) && velocity_at(x + 0.5 * h * u1, z + 0.5 * h * w1, u2, w2) &&
+                velocity_at(x + 0.5 * h * u2, z + 0.5 * h * w2, u3, w3) &&
+                velocity_at(x + h * u3, z + h * w3, u4, w4);
+        if (!alive) break;
+        x += h / 6 * (u1 + 2 * u2 + 2 * u3 + u4);
+        z += h / 6 * (w1 + 2 * w2 + 2 * w3 + w4);
+        t += h;
+      }
+      if (!alive) break;
+      out.push_back({line, t, x, z});
+      if (std::abs(x) > 0.5 * L) break;  // left the periodic cell
+    }
+    ++line;
+  }
+  return out;
+}
+
+void FlowField::write_csv(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + tmp);
+  std::fprintf(f, "x,z,u,w,packing_fraction,pressure,samples\n");
+  std::fprintf(f,
+               "# m,m,m/s,m/s,-,Pa,- | x and z relative to the intruder centre; u, w "
+               "mass-weighted relative to the intruder; slab |y - y_i| <= %.6g m; bins %.6g x "
+               "%.6g m; %llu samples; packing fraction from sphere-bin intersection volumes; "
+               "pressure = -tr(sigma)/3 of the contact virial stress\n",
+               s_.slab_half_width, dx_, dz_, static_cast<unsigned long long>(samples_));
+  for (const auto& b : bins())
+    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu\n", b.x, b.z, b.u, b.w, b.packing_fraction,
+                 b.pressure, static_cast<unsigned long long>(b.samples));
+  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
+  if (!ok) throw std::runtime_error("cannot write " + tmp);
+  std::filesystem::rename(tmp, path);
+}
+
+void FlowField::write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + tmp);
+  std::fprintf(f, "line,t,x,z\n# -,s,m,m | pathlines of the mean xz velocity relative to the "
+                  "intruder (RK4, bilinear in the bins); t from the seed\n");
+  for (const auto& q : lines) std::fprintf(f, "%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
+  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
+  if (!ok) throw std::runtime_error("cannot write " + tmp);
+  std::filesystem::rename(tmp, path);
+}
+
+std::string FlowField::serialize() const {
+  std::string s("FLOWFLD1");
+  s.append(reinterpret_cast<const char*>(&nx_), sizeof nx_);
+  s.append(reinterpret_cast<const char*>(&nz_), sizeof nz_);
+  s.append(reinterpret_cast<const char*>(&samples_), sizeof samples_);
+  for (const auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_})
+    s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+  return s;
+}
+
+void FlowField::deserialize(const std::string& bytes) {
+  const std::size_t need = 8 + 2 * sizeof(int) + sizeof samples_ + 6 * vol_.size() * sizeof(double);
+  if (bytes.size() != need || bytes.compare(0, 8, "FLOWFLD1") != 0)
+    throw std::runtime_error("flow field state: wrong size or magic");
+  std::size_t at = 8;
+  int nx = 0, nz = 0;
+  std::memcpy(&nx, bytes.data() + at, sizeof nx); at += sizeof nx;
+  std::memcpy(&nz, bytes.data() + at, sizeof nz); at += sizeof nz;
+  if (nx != nx_ || nz != nz_) throw std::runtime_error("flow field state: different grid");
+  std::memcpy(&samples_, bytes.data() + at, sizeof samples_); at += sizeof samples_;
+  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_}) {
+    std::memcpy(v->data(), bytes.data() + at, v->size() * sizeof(double));
+    at += v->size() * sizeof(double);
+  }
+}
+
+}  // namespace granlift::measure
