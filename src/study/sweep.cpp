@@ -192,6 +192,10 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   DirLock lock(opt.out);
   const int cores = opt.total_cores > 0 ? opt.total_cores : available_cores();
   const fs::path runner = opt.runner.empty() ? default_runner() : opt.runner;
+  // A missing runner would fail every case the same way; say it once.
+  if (::access(runner.c_str(), X_OK) != 0)
+    throw StudyError(fmt::format("the runner '{}' is not an executable file{}", runner.string(),
+                                 std::getenv("GRANLIFT_RUNNER") ? " (from GRANLIFT_RUNNER)" : ""));
   write_text(opt.out / "study.json", study_json(study).dump(2) + "\n");
 
   SweepReport rep;

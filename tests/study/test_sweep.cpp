@@ -267,6 +267,18 @@ TEST(Sweep, KillMidwayThenRestartResumesAndSkips) {
   EXPECT_EQ(calls.at(s.cases[3].name), "fresh");
 }
 
+TEST(Sweep, MissingRunnerIsOneErrorBeforeAnyCase) {
+  const auto dir = fresh_dir("norunner");
+  std::ostringstream progress;
+  try {
+    st::run_sweep(study_of(2), options(dir / "out", dir / "nope.sh"), progress);
+    ADD_FAILURE() << "no error for a missing runner";
+  } catch (const st::StudyError& e) {
+    EXPECT_HAS(std::string(e.what()), "nope.sh' is not an executable file");
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "calls.txt"));
+}
+
 TEST(Gather, FlattensEverySummaryIntoOneTable) {
   const auto dir = fresh_dir("gather");
   const auto cases = dir / "cases";
