@@ -194,6 +194,12 @@ def set_key(row):
                   row.rotation, _r(w), row.motion)
 
 
+def flow_of(dataset):
+    """(shear_rate, pressure, size_ratio) of a data set."""
+    k = dataset.key
+    return (k.shear_rate, k.pressure, k.size_ratio)
+
+
 class DataSet:
     """Rows sharing (shear_rate, pressure, size_ratio, rotation,
     angular_velocity_scaled, motion), sorted by slip velocity."""
@@ -276,6 +282,28 @@ class Study:
                            nonneg=nonneg):
             if s.is_base_flow() and (omega is None or
                                      abs(s.key.angular_velocity_scaled - omega) < 1e-9):
+                return s
+        return None
+
+    def main_set(self, nonneg=True):
+        """(set, is_base): the paper's base set (fixed, non-rotating, R = 3,
+        P0 = 1000 Pa, gamma0 = 5 1/s) when the study has it, else the fixed
+        non-rotating set with the most rows; (None, False) when none."""
+        base = self.base_set(nonneg=nonneg)
+        if base is not None and len(base):
+            return base, True
+        sets = self.sets(lambda r: r.motion == "fixed" and r.rotation == "none",
+                         nonneg=nonneg)
+        if not sets:
+            return None, False
+        return max(sets, key=len), False
+
+    def flow_set(self, flow, motion="fixed", rotation="none", nonneg=True):
+        """The set of a flow (shear_rate, pressure, size_ratio) for a motion
+        and rotation, or None."""
+        for s in self.sets(lambda r: r.motion == motion and r.rotation == rotation,
+                           nonneg=nonneg):
+            if flow_of(s) == flow:
                 return s
         return None
 

@@ -4,18 +4,13 @@ import numpy as np
 from . import style
 from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, new_figure, outside_legend,
                      theory_curves, top_scaled_axis)
+from .figs_lift import main_set_or_skip
 from .registry import Skip, figure
 
 
 @figure("fig11c", "modified fluid lift (leading hemisphere, P>0 & tau=0) vs granular")
 def fig11c(ctx):
-    s = ctx.study.base_set()
-    if s is None or len(s) == 0:
-        raise Skip("no rows with fixed, non-rotating intruder and R=3, P0=1000 Pa, "
-                   "gamma0=5 1/s (the granular lift to compare with)")
-    s = s.where(lambda r: r.slip >= 0)
-    if not len(s):
-        raise Skip("no base-set rows with u_s >= 0")
+    s = main_set_or_skip(ctx, "fig11c")
     u = s.col("slip")
     hi = u.max() * 1.03 or 0.1
     curves, why = theory_curves(ctx, s.first, 0.0, hi)

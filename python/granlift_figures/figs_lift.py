@@ -8,22 +8,43 @@ from .analysis import parabolic_peak, zero_crossing
 from .common import (LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS,
                      corners_by_emptiness, errorbars, finite_curve, new_figure,
                      panel_letter, place_inset, theory_curves, top_scaled_axis)
+from .data import flow_of
 from .registry import Skip, figure
 
 BASE_TXT = "R=3, P0=1000 Pa, gamma0=5 1/s"
 
 
-def _base_or_skip(ctx, fig, what="fixed, non-rotating"):
-    s = ctx.study.base_set(nonneg=False)
-    if s is None or len(s) == 0:
-        raise Skip("no rows with %s intruder and %s (case.intruder.motion=fixed, "
-                   "case.intruder.rotation=none)" % (what, BASE_TXT))
+def main_set_or_skip(ctx, fig, nonneg=True):
+    """The base set, else (with a note) the largest fixed non-rotating set."""
+    s, is_base = ctx.study.main_set(nonneg=nonneg)
+    if s is None:
+        raise Skip("no rows with a fixed, non-rotating intruder (case.intruder.motion="
+                   "fixed, case.intruder.rotation=none)")
+    if not is_base:
+        ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
+                 % (fig, BASE_TXT, style.set_text(s.key)))
     return s
+
+
+def _pick_flow(ctx, fig, sets):
+    """Sets of the base flow when there are any, else of the flow with the
+    most rows (noted)."""
+    base = [s for s in sets if s.is_base_flow()]
+    if base:
+        return base
+    counts = {}
+    for s in sets:
+        counts[flow_of(s)] = counts.get(flow_of(s), 0) + len(s)
+    best = max(counts, key=counts.get)
+    chosen = [s for s in sets if flow_of(s) == best]
+    ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
+             % (fig, BASE_TXT, style.set_text(chosen[0].key)))
+    return chosen
 
 
 @figure("fig2", "F_L vs u_s, base set, with Saffman and Shi-Rzehak fluid lift")
 def fig2(ctx):
-    s = _base_or_skip(ctx, "fig2")
+    s = main_set_or_skip(ctx, "fig2", nonneg=False)
     u, F, e = s.col("slip"), s.col("lift"), s.col("lift_sem")
     fig, ax = new_figure(height=2.7)
     style.zero_line(ax)
@@ -203,11 +224,15 @@ def fig5(ctx):
 @figure("fig12a", "F*_L vs u*_s with imposed and free rotation; inset omega*")
 def fig12a(ctx):
     st = ctx.study
-    sets = [s for s in st.sets(lambda r: r.motion == "fixed") if s.is_base_flow()]
-    rot = [s for s in sets if s.key.rotation != "none"]
+    rot = [s for s in st.sets(lambda r: r.motion == "fixed" and r.rotation != "none")]
     if not rot:
         raise Skip("no rows with a rotating intruder (case.intruder.rotation="
-                   "imposed or free) for %s" % BASE_TXT)
+                   "imposed or free)")
+    rot = _pick_flow(ctx, "fig12a", rot)
+    sets = list(rot)
+    plain = st.flow_set(flow_of(rot[0]))
+    if plain is not None:
+        sets.insert(0, plain)
 
     def order(s):
         return {"none": 0, "imposed": 1, "free": 2}.get(s.key.rotation, 3), \
@@ -251,15 +276,15 @@ def fig12a(ctx):
 @figure("figA1", "spring-method lift k<z_i> vs direct F_L")
 def figA1(ctx):
     st = ctx.study
-    spring = [s for s in st.sets(lambda r: r.motion == "spring_z" and r.rotation == "none",
-                                 need=("slip",)) if s.is_base_flow()]
+    spring = st.sets(lambda r: r.motion == "spring_z" and r.rotation == "none",
+                     need=("slip",))
     spring = [s.where(lambda r: math.isfinite(r.num("measure.intruder_z.mean"))
                       and math.isfinite(r.spring_stiffness)) for s in spring]
     spring = [s for s in spring if len(s)]
     if not spring:
         raise Skip("no rows with case.intruder.motion=spring_z (and intruder_z, "
-                   "spring_stiffness) for %s" % BASE_TXT)
-    s = spring[0]
+                   "spring_stiffness)")
+    s = max(_pick_flow(ctx, "figA1", spring), key=len)
     k = s.col("spring_stiffness")
     z = np.array([r.num("measure.intruder_z.mean") for r in s.rows])
     ze = np.array([r.num("measure.intruder_z.sem", 0.0) for r in s.rows])
@@ -270,7 +295,7 @@ def figA1(ctx):
     fse = np.where(np.isfinite(fse), fse, k * ze)
     fig, ax = new_figure(height=2.6)
     style.zero_line(ax)
-    direct = st.base_set()
+    direct = st.flow_set(flow_of(s))
     if direct is not None:
         errorbars(ax, direct.col("slip"), direct.col("lift"), direct.col("lift_sem"),
                   style.BLACK, "o", label=r"direct, net contact force", lw=0.6, ls="-")

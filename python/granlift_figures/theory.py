@@ -87,7 +87,7 @@ class TheoryProvider:
 
     def _case_file(self, row, tmpdir):
         cdir = os.path.join(self.study.dir, "cases", row.name)
-        for cand in ("case.toml", row.name + ".toml"):
+        for cand in ("case.resolved.toml", "case.toml", row.name + ".toml"):
             p = os.path.join(cdir, cand)
             if os.path.isfile(p):
                 return p

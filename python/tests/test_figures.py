@@ -154,6 +154,22 @@ class PartialAndBadInput(unittest.TestCase):
         # Figure 11c has nothing to compare with: skipped, not failed.
         self.assertRegex(p.stdout, r"(?m)^fig11c: skipped, no fluid lift")
 
+    def test_other_flow_than_base_case(self):
+        d = os.path.join(self.tmp, "r1")
+        b = synth.Builder()
+        for u in (0.0, 0.5, 1.0, 2.0, 3.0, 4.0):
+            b.add("u%g" % u, flow__slip_velocity=u * 5.0 * 0.01, intruder__size_ratio=1.0)
+            b.add("k%g" % u, flow__slip_velocity=u * 5.0 * 0.01, intruder__size_ratio=1.0,
+                  intruder__motion="spring_z")
+        b.write(d)
+        p = run_script(d, "--format", "png", "--only", "fig2,figA1")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for name in ("fig2", "figA1"):
+            self.assertRegex(p.stdout, r"(?m)^%s: wrote " % name)
+            self.assertIn("%s: no rows for the paper's base case (R=3, P0=1000 Pa, "
+                          "gamma0=5 1/s); drawn for {gamma0=5 1/s, P0=1000 Pa, R=1}" % name,
+                          p.stdout)
+
     def test_missing_results_exit_2(self):
         p = run_script(os.path.join(self.tmp, "nowhere"))
         self.assertEqual(p.returncode, 2)
