@@ -53,7 +53,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       return;
     }
     if (a->dry_run) {
-      study::print_dry_run(s, a->rate, std::cout);
+      study::print_dry_run(s, a->rate, std::cout, a->out);
       return;
     }
     try {

@@ -310,27 +310,39 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   return rep;
 }
 
-void print_dry_run(const Study& study, double rate, std::ostream& out) {
+void print_dry_run(const Study& study, double rate, std::ostream& out, const fs::path& out_dir) {
+  std::error_code ec;
+  const bool with_status = !out_dir.empty() && fs::is_directory(out_dir / "cases", ec);
   out << fmt::format("# {} cases from {}{}\n", study.cases.size(), study.source.string(),
                      study.title.empty() ? "" : " (" + study.title + ")");
   out << fmt::format("# cost at {:.3g} particle-steps/s per run; N = phi (V_box - V_i) / "
                      "(pi <d^3>/6) + 2 l_x l_y / d^2 + 1 with phi = {}\n",
                      rate, kPackingFraction);
-  out << fmt::format("{:<64} {:>9} {:>9} {:>10} {:>12}  {}\n", "name", "particles", "steps",
-                     "p-steps", "est. time", "groups: varied");
-  double total_ps = 0, total_s = 0;
+  out << fmt::format("{:<64} {:>9} {:>9} {:>10} {:>12}  {}{}\n", "name", "particles", "steps",
+                     "p-steps", "est. time", with_status ? "status      " : "", "groups: varied");
+  double total_ps = 0, total_s = 0, left_s = 0;
+  int left = 0;
   for (const auto& c : study.cases) {
     const auto e = estimate_cost(c.spec, rate);
     total_ps += e.particle_steps;
     total_s += e.seconds;
-    out << fmt::format("{:<64} {:>9.0f} {:>9.0f} {:>10.3g} {:>12}  {}: {}\n", c.name, e.particles,
-                       e.steps, e.particle_steps, format_duration(e.seconds),
+    std::string status;
+    if (with_status) {
+      status = case_status(out_dir / "cases" / c.name);
+      if (status != "done") ++left, left_s += e.seconds;
+      status = fmt::format("{:<12}", status);
+    }
+    out << fmt::format("{:<64} {:>9.0f} {:>9.0f} {:>10.3g} {:>12}  {}{}: {}\n", c.name,
+                       e.particles, e.steps, e.particle_steps, format_duration(e.seconds), status,
                        fmt::join(c.groups, ","),
                        c.varied.empty() ? std::string("(base)") : fmt::format("{}", fmt::join(c.varied, " ")));
   }
   out << fmt::format("total: {} cases, {:.3g} particle-steps, {} of run time at {:.3g} "
                      "particle-steps/s (divide by --jobs for wall time)\n",
                      study.cases.size(), total_ps, format_duration(total_s), rate);
+  if (with_status)
+    out << fmt::format("left to run in {}: {} cases, {} of run time\n", out_dir.string(), left,
+                       format_duration(left_s));
 }
 
 void flatten(const nlohmann::json& j, const std::string& prefix,

@@ -47,8 +47,10 @@ int threads_for(const io::CaseSpec& c, int total_cores, int jobs);
 SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream& progress);
 
 // The dry-run table: name, overrides, particles, steps, particle-steps and
-// estimated time per case, and the total.
-void print_dry_run(const Study& study, double rate, std::ostream& out);
+// estimated time per case, and the total. With `out_dir` (a sweep's DIR),
+// also each case's status there and what is left to run.
+void print_dry_run(const Study& study, double rate, std::ostream& out,
+                   const std::filesystem::path& out_dir = {});
 
 // Flattens nested objects to "a.b.c" -> scalar; arrays become their JSON
 // text in one cell.

@@ -3,6 +3,7 @@
 // allowed appear in the single message).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -310,4 +311,26 @@ TEST(CaseRoundTrip, JsonHasEverySectionAndKey) {
 TEST(CaseExamples, PaperBaseIsThePaperCase) {
   const auto c = gio::load_case(std::string(GRANLIFT_TEST_SOURCE_DIR) + "/examples/paper-base.toml");
   EXPECT_EQ(gio::case_to_json(c), gio::case_to_json(gio::CaseSpec{}));
+}
+
+TEST(CaseErrors, StructuralMistakes) {
+  EXPECT_HAS(parse_error("[[bed]]\ndiameter = 0.005\n"), "[[bed]] is an array of tables");
+  EXPECT_HAS(parse_error("[flow.pressure]\nx = 1\n"), "flow.pressure = a table: must be a number");
+  EXPECT_HAS(parse_error("[run]\nthreads = 99999999999\n"), "run.threads = 99999999999");
+  EXPECT_HAS(error_of([] { gio::case_from_json(nlohmann::json::array()); }), "must be a JSON object");
+  EXPECT_HAS(error_of([] { gio::case_from_json({{"flow", {{"pressure", -1}}}}); }),
+             "flow.pressure = -1: must be > 0");
+}
+
+TEST(CaseKeys, EveryKeyInFileOrder) {
+  const auto k = gio::case_keys();
+  ASSERT_GE(k.size(), 31u);
+  EXPECT_EQ(k.front(), "bed.diameter");
+  EXPECT_EQ(std::count(k.begin(), k.end(), "flow.slip_velocity_scaled"), 1);
+  // Every key is in the JSON view (slip_velocity_scaled only when given).
+  const auto j = gio::case_to_json(gio::parse_case("[flow]\nslip_velocity_scaled = 1\n", "t"));
+  for (const auto& full : k) {
+    const auto dot = full.find('.');
+    EXPECT_TRUE(j[full.substr(0, dot)].contains(full.substr(dot + 1))) << full;
+  }
 }

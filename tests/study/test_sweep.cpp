@@ -382,4 +382,14 @@ TEST(DryRun, ListsCasesCostsAndTotal) {
   EXPECT_HAS(text, st::format_duration(e.seconds));
   EXPECT_HAS(text, "total: 2 cases");
   EXPECT_HAS(text, st::format_duration(2 * e.seconds));
+  EXPECT_EQ(text.find("left to run"), std::string::npos);
+  // With a sweep directory: each case's status and what is left.
+  const auto dir = fresh_dir("dry_status");
+  fs::create_directories(dir / "cases" / s.cases[0].name);
+  std::ofstream(dir / "cases" / s.cases[0].name / "summary.json") << "{}";
+  std::ostringstream out2;
+  st::print_dry_run(s, 1e6, out2, dir);
+  EXPECT_HAS(out2.str(), "done");
+  EXPECT_HAS(out2.str(), "pending");
+  EXPECT_HAS(out2.str(), "left to run in " + dir.string() + ": 1 cases, " + st::format_duration(e.seconds));
 }
