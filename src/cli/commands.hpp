@@ -12,6 +12,7 @@ struct CommandContext {
 void add_collide_command(CLI::App& app, CommandContext& ctx);
 void add_run_command(CLI::App&, CommandContext&);
 void add_info_command(CLI::App&, CommandContext&);
+void add_bench_command(CLI::App&, CommandContext&);
 void add_figures_command(CLI::App&, CommandContext&);
 void add_stats_command(CLI::App&, CommandContext&);
 void add_theory_command(CLI::App&, CommandContext&);

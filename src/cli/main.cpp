@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   granlift::cli::add_collide_command(app, ctx);
   granlift::cli::add_run_command(app, ctx);
   granlift::cli::add_info_command(app, ctx);
+  granlift::cli::add_bench_command(app, ctx);
   granlift::cli::add_figures_command(app, ctx);
   granlift::cli::add_stats_command(app, ctx);
   granlift::cli::add_theory_command(app, ctx);

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# granlift vs LIGGGHTS 3.8 on the same steady shearing state, side by side.
+#
+#   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
+#
+# For each case (size ratio R of examples/paper-base.toml): granlift builds the
+# cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
+# that exact state for LIGGGHTS (bench/out/R<R>/liggghts/{data.lmp,in.shear}:
+# same particles, sizes, Hertz/history contact model and material, time step,
+# skin, controller) and times `--repeats` x `--steps` steps at 1 and 2
+# threads; LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
+# and one JSON object per measurement (bench/out/results.jsonl).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cases="1 3"; steps=2000; warmup=2000; repeats=3
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --cases) cases="$2"; shift 2;;
+    --steps) steps="$2"; shift 2;;
+    --warmup) warmup="$2"; shift 2;;
+    --repeats) repeats="$2"; shift 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats)" >&2; exit 2;;
+  esac
+done
+command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
+  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq liggghts time; }
+[ -x /usr/bin/time ] || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo; DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq time; }
+[ -x build/granlift ] || bash scripts/setup.sh
+out=bench/out; mkdir -p "$out"; : > "$out/results.jsonl"
+export OMP_WAIT_POLICY=passive OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+peak_kb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$1"; }
+for R in $cases; do
+  dir="$out/R$R"; mkdir -p "$dir"
+  for t in 1 2; do
+    extra=""; [ "$t" = 1 ] && extra="--liggghts-dir $dir/liggghts"
+    OMP_NUM_THREADS=$t /usr/bin/time -v -o "$dir/time-granlift-$t.txt" ./build/granlift bench \
+      examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup" --steps "$steps" \
+      --repeats "$repeats" $extra > "$dir/granlift-$t.json"
+    python3 - "$dir/granlift-$t.json" "$(peak_kb "$dir/time-granlift-$t.txt")" "$R" >> "$out/results.jsonl" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); j["peak_memory_kb"] = int(sys.argv[2]); j["size_ratio"] = float(sys.argv[3])
+print(json.dumps(j))
+PY
+  done
+  for np in 1 2; do
+    (cd "$dir/liggghts" && /usr/bin/time -v -o "../time-liggghts-$np.txt" \
+       mpirun --oversubscribe -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)
+    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" >> "$out/results.jsonl" <<'PY'
+import json, re, statistics, sys
+log, peak, R, np_, steps = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in
+         re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", open(log).read())]
+timed = [l for l in loops if l[1] == steps]
+rates = [l[1] * l[2] / l[0] for l in timed]
+print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R,
+                  "particles": timed[0][2], "steps": steps, "repeats": len(timed),
+                  "particle_steps_per_second": statistics.median(rates), "rates": rates,
+                  "wall_seconds_median": statistics.median([l[0] for l in timed]),
+                  "peak_memory_kb": peak * np_}))
+PY
+  done
+done
+python3 - "$out/results.jsonl" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+print(f"{'code':9s} {'R':>3s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'MB':>7s} {'B/particle':>10s}")
+for r in rows:
+    w = r.get("threads", r.get("mpi_ranks"))
+    print(f"{r['code']:9s} {r['size_ratio']:3.0f} {w:7d} {r['particles']:9d} {r['steps']:6d} {r['wall_seconds_median']:8.2f} "
+          f"{r['particle_steps_per_second']:10.3g} {r['peak_memory_kb']/1024:7.1f} {r['peak_memory_kb']*1024/r['particles']:10.0f}")
+by = {(r["code"], r["size_ratio"], r.get("threads", r.get("mpi_ranks"))): r for r in rows}
+for R in sorted({r["size_ratio"] for r in rows}):
+    for w in (1, 2):
+        g, l = by.get(("granlift", R, w)), by.get(("liggghts", R, w))
+        if g and l:
+            print(f"R={R:.0f}, {w} core(s): granlift / LIGGGHTS = {g['particle_steps_per_second']/l['particle_steps_per_second']:.2f}")
+    g1, g2 = by.get(("granlift", R, 1)), by.get(("granlift", R, 2))
+    if g1 and g2:
+        print(f"R={R:.0f}: granlift 2-thread / 1-thread = {g2['particle_steps_per_second']/g1['particle_steps_per_second']:.2f}")
+PY

@@ -1,0 +1,160 @@
+// `granlift bench`: the speed of one steady shearing state, and the same
+// state written for LIGGGHTS 3.8 (data file + input script with the same
+// particles, contact model, material, time step, controller and neighbour
+// settings), so that bench/run.sh can time both codes side by side.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cell/shear_cell.hpp"
+#include "cli/commands.hpp"
+
+namespace granlift::cli {
+
+namespace {
+
+void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long steps, int repeats) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  const auto& sim = cell.sim();
+  const auto& p = sim.particles;
+  const auto& c = cell.spec();
+  const auto& sc = cell.scales();
+  double zmin = 1e9, zmax = -1e9, ztop = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    zmin = std::min(zmin, p.z[i] - p.radius[i]);
+    zmax = std::max(zmax, p.z[i] + p.radius[i]);
+  }
+  const auto s = cell.sample();
+  ztop = s.z_top;
+  // Types: 1 bed, 2 top wall, 3 bottom wall, 4 intruder.
+  auto type = [&](std::size_t i) {
+    if (p.kind[i] == static_cast<std::uint8_t>(Kind::Bed)) return 1;
+    if (p.kind[i] == static_cast<std::uint8_t>(Kind::Wall)) return p.z[i] > 0 ? 2 : 3;
+    return 4;
+  };
+  {
+    std::ofstream f(fs::path(dir) / "data.lmp");
+    f << "granlift shear-cell state for LIGGGHTS (atom_style granular), SI units\n\n";
+    f << p.size() << " atoms\n4 atom types\n\n";
+    f << fmt::format("{:.17g} {:.17g} xlo xhi\n", sim.box.lo[0], sim.box.hi[0]);
+    f << fmt::format("{:.17g} {:.17g} ylo yhi\n", sim.box.lo[1], sim.box.hi[1]);
+    f << fmt::format("{:.17g} {:.17g} zlo zhi\n\n", zmin - 0.01, zmax + 0.01);
+    f << "Atoms\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double dens = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
+      f << fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, type(i), 2 * p.radius[i],
+                       dens, sim.box.wrap(p.x[i], 0), sim.box.wrap(p.y[i], 1), p.z[i]);
+    }
+    f << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      f << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, p.vx[i], p.vy[i],
+                       p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
+  }
+  const double g = c.flow.shear_rate, u0 = c.u0();
+  const double rex = c.controller.exclusion_radius * sc.d_i;
+  const auto& m = c.material;
+  std::ofstream f(fs::path(dir) / "in.shear");
+  f << "# The granlift shear cell (He et al., JFM) in LIGGGHTS 3.8, same state as granlift bench.\n";
+  f << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
+       "communicate single vel yes\nunits si\nprocessors * * *\n";
+  f << "read_data data.lmp\n";
+  f << fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", sim.neighbors.settings().skin);
+  f << fmt::format("fix m1 all property/global youngsModulus peratomtype {0} {0} {0} {0}\n", m.youngs_modulus);
+  f << fmt::format("fix m2 all property/global poissonsRatio peratomtype {0} {0} {0} {0}\n", m.poisson_ratio);
+  f << "fix m3 all property/global coefficientRestitution peratomtypepair 4";
+  for (int k = 0; k < 16; ++k) f << " " << m.restitution;
+  f << "\nfix m4 all property/global coefficientFriction peratomtypepair 4";
+  for (int k = 0; k < 16; ++k) f << " " << m.friction;
+  f << "\npair_style gran model hertz tangential history\npair_coeff * *\n";
+  f << fmt::format("timestep {:.17g}\n", sim.dt);
+  f << "group bed type 1\ngroup walltop type 2\ngroup wallbot type 3\ngroup intruder type 4\n"
+       "group frozen type 2 3 4\n";
+  // Frozen particles are infinitely heavy in m*, as in granlift (trap c).
+  f << "fix frz frozen freeze\n";
+  f << fmt::format("fix mvt walltop move linear {:.17g} 0.0 0.0\n", g * ztop + u0);
+  f << fmt::format("fix mvb wallbot move linear {:.17g} 0.0 0.0\n", -g * ztop + u0);
+  f << "fix integr bed nve/sphere\n";
+  // The streamwise stabilising force K_s (gamma0 z + u0 - u) outside r_excl.
+  f << fmt::format("variable ks equal {:.17g}\nvariable g equal {:.17g}\nvariable u0 equal {:.17g}\n"
+                   "variable rex2 equal {:.17g}\n",
+                   sc.controller_gain, g, u0, rex * rex);
+  f << "variable fxc atom v_ks*(v_g*z+v_u0-vx)*((x*x+y*y+z*z)>v_rex2)\n";
+  f << "fix ctl bed addforce v_fxc 0.0 0.0\n";
+  f << "thermo 1000\nrun 0\n";
+  for (int r = 0; r < repeats; ++r) f << "run " << steps << "\n";
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, CommandContext& ctx) {
+  struct Opts {
+    std::string case_path, liggghts_dir;
+    std::vector<std::string> sets;
+    long warmup = 2000, steps = 2000;
+    int repeats = 3;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand(
+      "bench", "Time the steady sheared cell of a case; optionally write the same state for LIGGGHTS");
+  cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
+  cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
+  cmd->add_option("--warmup", o->warmup, "pressure-controlled steps before timing")->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", o->steps, "timed steps per repeat")->check(CLI::PositiveNumber);
+  cmd->add_option("--repeats", o->repeats, "timed repeats (median reported)")->check(CLI::PositiveNumber);
+  cmd->add_option("--liggghts-dir", o->liggghts_dir,
+                  "write data.lmp and in.shear for LIGGGHTS (same state, same settings) here");
+  cmd->callback([o, &ctx]() {
+    io::CaseSpec c;
+    try {
+      c = io::load_case(o->case_path, o->sets);
+      // Phase 1 for the warm-up, walls settle at once, then fixed volume.
+      c.run.pressure_time = o->warmup * c.run.time_step;
+      c.run.settle_time = 20 * c.run.time_step;
+      c.run.measure_time = (o->steps * o->repeats + 40) * c.run.time_step;
+      io::validate_case(c);
+    } catch (const io::CaseError& e) {
+      std::cerr << "granlift bench: " << e.what() << "\n";
+      ctx.exit_code = 2;
+      return;
+    }
+    cell::ShearCell cell(c);
+    auto& sim = cell.sim();
+    sim.setup();
+    for (long k = 0; k < o->warmup + 40; ++k) cell.step();
+    if (!o->liggghts_dir.empty()) write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats);
+    std::vector<double> rates;
+    const std::size_t builds0 = sim.neighbors.builds();
+    for (int r = 0; r < o->repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long k = 0; k < o->steps; ++k) cell.step();
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / el);
+    }
+    std::vector<double> sorted = rates;
+    std::sort(sorted.begin(), sorted.end());
+    nlohmann::json j = {{"code", "granlift"},
+                        {"version", GRANLIFT_VERSION},
+                        {"particles", sim.particles.size()},
+                        {"steps", o->steps},
+                        {"repeats", o->repeats},
+                        {"threads", omp_get_max_threads()},
+                        {"particle_steps_per_second", sorted[sorted.size() / 2]},
+                        {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
+                        {"rates", rates},
+                        {"neighbor_builds", sim.neighbors.builds() - builds0},
+                        {"pairs", sim.neighbors.pair_count()},
+                        {"skin", sim.neighbors.settings().skin},
+                        {"time_step", sim.dt}};
+    std::cout << j.dump() << "\n";
+    ctx.exit_code = 0;
+  });
+}
+
+}  // namespace granlift::cli
