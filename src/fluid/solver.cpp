@@ -578,9 +578,11 @@ struct Umf {
   Umf& operator=(const Umf&) = delete;
 };
 
-// Measured on the development machine (reference BLAS, one core): the LU
-// runs at ~1 Gflop/s; used only for the ETA.
-constexpr double kFlopRate = 1.0e9;
+// Effective rate against UMFPACK's symbolic flop estimate (an upper bound),
+// calibrated on the coarse level (26.5k unknowns: estimate 9.5e10 flops,
+// 16 s CPU per solve incl. 6-8 defect-correction iterations, reference
+// BLAS, 2026-12-13). Used only for the ETA.
+constexpr double kFlopRate = 5.0e9;
 
 void check_problem(const Problem& p) {
   auto bad = [](const std::string& m) { throw FluidError("fluid: " + m); };
