@@ -50,8 +50,9 @@ struct Problem {
   // ln(r/a) = ln(R_out/a) (c xi + (1-c) xi^2); 1 = purely logarithmic.
   double wall_stretch = 0.5;
   OuterBoundary outer = OuterBoundary::Zero;
-  // Exponentially-fitted artificial viscosity where the cell Peclet number
-  // rho |u_inf| h / eta exceeds 2 (far field only; see docs/fluid.md).
+  // Hybrid upwinding: where the cell Peclet number rho |u_inf| h / eta
+  // exceeds 2 the viscosity is raised to rho |u_inf| h / 2 (far field only;
+  // the lift is sensitive to this choice, see docs/fluid.md).
   bool upwind = true;
   bool nonlinear = true;        // iterate rho omega' x u' (else Oseen-linear)
   int max_iterations = 60;
