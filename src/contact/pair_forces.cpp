@@ -41,34 +41,53 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
                             std::vector<IntruderContact>* contacts) {
   const std::size_t n = p.size();
   const int nthreads = threads_for(n);
-  if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
-#pragma omp parallel num_threads(nthreads)
-  {
-    const int t = omp_get_thread_num();
-    const int T = omp_get_num_threads();
-    auto& buf = buffers_[t];
-    buf.assign(6 * n, 0.0);
-    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+  if (nthreads == 1) {
+    // One thread: accumulate straight into the particle arrays.
     PairForce f;
-    for (std::size_t i = lo; i < hi; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
       for (std::uint32_t k = k0; k < k1; ++k) {
         const std::uint32_t j = list.partner[k];
         const PairState s = make_state(p, box, i, j);
-        if (hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
-                          &list.history[3 * k], f))
-          add_pair(&buf[6 * i], &buf[6 * j], f);
+        if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
+                           &list.history[3 * k], f))
+          continue;
+        p.fx[i] += f.fx; p.fy[i] += f.fy; p.fz[i] += f.fz;
+        p.tx[i] += f.tix; p.ty[i] += f.tiy; p.tz[i] += f.tiz;
+        p.fx[j] -= f.fx; p.fy[j] -= f.fy; p.fz[j] -= f.fz;
+        p.tx[j] += f.tjx; p.ty[j] += f.tjy; p.tz[j] += f.tjz;
       }
     }
+  } else {
+    if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int t = omp_get_thread_num();
+      const int T = omp_get_num_threads();
+      auto& buf = buffers_[t];
+      buf.assign(6 * n, 0.0);
+      const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+      PairForce f;
+      for (std::size_t i = lo; i < hi; ++i) {
+        const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          const std::uint32_t j = list.partner[k];
+          const PairState s = make_state(p, box, i, j);
+          if (hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
+                            &list.history[3 * k], f))
+            add_pair(&buf[6 * i], &buf[6 * j], f);
+        }
+      }
 #pragma omp barrier
-    // Fixed-order reduction over thread buffers.
+      // Fixed-order reduction over thread buffers.
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      double a[6] = {0, 0, 0, 0, 0, 0};
-      for (int q = 0; q < T; ++q)
-        for (int c = 0; c < 6; ++c) a[c] += buffers_[q][6 * i + c];
-      p.fx[i] += a[0]; p.fy[i] += a[1]; p.fz[i] += a[2];
-      p.tx[i] += a[3]; p.ty[i] += a[4]; p.tz[i] += a[5];
+      for (std::size_t i = 0; i < n; ++i) {
+        double a[6] = {0, 0, 0, 0, 0, 0};
+        for (int q = 0; q < T; ++q)
+          for (int c = 0; c < 6; ++c) a[c] += buffers_[q][6 * i + c];
+        p.fx[i] += a[0]; p.fy[i] += a[1]; p.fz[i] += a[2];
+        p.tx[i] += a[3]; p.ty[i] += a[4]; p.tz[i] += a[5];
+      }
     }
   }
 

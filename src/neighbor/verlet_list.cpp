@@ -224,11 +224,19 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
     auto& out = part_partner[t];
     out.clear();
     std::vector<std::size_t> cells;
+    std::size_t stencil_of = std::numeric_limits<std::size_t>::max();
     for (std::size_t i = lo; i < hi; ++i) {
       if (is_tracked(p, i)) continue;
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
       const bool frozen_i = p.inv_mass_contact[i] == 0.0;
-      grid.stencil(grid.coord(xi, 0), grid.coord(yi, 1), grid.coord(zi, 2), 1, cells);
+      // Particles come in cell order after the spatial sort: the stencil
+      // changes only when the cell does.
+      const int cx = grid.coord(xi, 0), cy = grid.coord(yi, 1), cz = grid.coord(zi, 2);
+      const std::size_t ci = grid.index(cx, cy, cz);
+      if (ci != stencil_of) {
+        grid.stencil(cx, cy, cz, 1, cells);
+        stencil_of = ci;
+      }
       const std::size_t before = out.size();
       for (std::size_t c : cells)
         for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
