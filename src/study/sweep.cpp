@@ -318,7 +318,9 @@ void print_dry_run(const Study& study, double rate, std::ostream& out, const fs:
   out << fmt::format("# cost at {:.3g} particle-steps/s per run; N = phi (V_box - V_i) / "
                      "(pi <d^3>/6) + 2 l_x l_y / d^2 + 1 with phi = {}\n",
                      rate, kPackingFraction);
-  out << fmt::format("{:<64} {:>9} {:>9} {:>10} {:>12}  {}{}\n", "name", "particles", "steps",
+  std::size_t w = 4;  // the name column fits the longest name
+  for (const auto& c : study.cases) w = std::max(w, c.name.size());
+  out << fmt::format("{:<{}} {:>9} {:>9} {:>10} {:>12}  {}{}\n", "name", w, "particles", "steps",
                      "p-steps", "est. time", with_status ? "status      " : "", "groups: varied");
   double total_ps = 0, total_s = 0, left_s = 0;
   int left = 0;
@@ -332,7 +334,7 @@ void print_dry_run(const Study& study, double rate, std::ostream& out, const fs:
       if (status != "done") ++left, left_s += e.seconds;
       status = fmt::format("{:<12}", status);
     }
-    out << fmt::format("{:<64} {:>9.0f} {:>9.0f} {:>10.3g} {:>12}  {}{}: {}\n", c.name,
+    out << fmt::format("{:<{}} {:>9.0f} {:>9.0f} {:>10.3g} {:>12}  {}{}: {}\n", c.name, w,
                        e.particles, e.steps, e.particle_steps, format_duration(e.seconds), status,
                        fmt::join(c.groups, ","),
                        c.varied.empty() ? std::string("(base)") : fmt::format("{}", fmt::join(c.varied, " ")));

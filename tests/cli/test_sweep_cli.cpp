@@ -126,7 +126,7 @@ TEST(SweepCli, DryRunListsTheExampleStudyAndRunsNothing) {
                        " --out " + q(dir / "o") + " --dry-run");
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_HAS(r.out, "5 cases");
-  EXPECT_HAS(r.out, "size_ratio=1__slip_velocity_scaled=0.5__height=20__");
+  EXPECT_HAS(r.out, "size_ratio=1__slip_velocity_scaled=0.5__length=8__width=8__height=12__");
   EXPECT_HAS(r.out, "total: 5 cases");
   EXPECT_FALSE(fs::exists(dir / "o"));
   // The full paper study expands too.

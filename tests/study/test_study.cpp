@@ -329,5 +329,5 @@ TEST(StudyExamples, SmallStudyIsSmall) {
     EXPECT_DOUBLE_EQ(c.spec.intruder.size_ratio, 1);
     total += st::estimate_cost(c.spec).seconds;
   }
-  EXPECT_LT(total, 15 * 60);  // at the nominal 2e6 particle-steps/s
+  EXPECT_LT(total, 5 * 60);  // at the nominal 2e6 particle-steps/s: a few minutes
 }
