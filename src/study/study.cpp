@@ -124,6 +124,15 @@ Base read_base(const toml::table& t, const std::string& source, const fs::path& 
           where(source, v), context, key));
     }
   }
+  // As in a case file, one base gives one form of the slip velocity.
+  auto has = [&](const char* k) {
+    return std::any_of(b.overrides.begin(), b.overrides.end(),
+                       [&](const std::string& o) { return o.rfind(std::string(k) + "=", 0) == 0; });
+  };
+  if (has("flow.slip_velocity") && has("flow.slip_velocity_scaled"))
+    throw StudyError(fmt::format("{}: {} gives both flow.slip_velocity and "
+                                 "flow.slip_velocity_scaled; give one",
+                                 where(source, t), context));
   return b;
 }
 

@@ -318,10 +318,25 @@ void print_dry_run(const Study& study, double rate, std::ostream& out, const fs:
   out << fmt::format("# cost at {:.3g} particle-steps/s per run; N = phi (V_box - V_i) / "
                      "(pi <d^3>/6) + 2 l_x l_y / d^2 + 1 with phi = {}\n",
                      rate, kPackingFraction);
+  // Overrides shared by every case (the study's [base]) are listed once.
+  std::size_t common = study.cases.empty() ? 0 : study.cases.front().overrides.size();
+  for (const auto& c : study.cases) {
+    const auto& first = study.cases.front().overrides;
+    std::size_t k = 0;
+    while (k < std::min(common, c.overrides.size()) && c.overrides[k] == first[k]) ++k;
+    common = k;
+  }
+  if (!study.cases.empty()) {
+    const auto& f = study.cases.front();
+    const std::vector<std::string> shared(f.overrides.begin(), f.overrides.begin() + static_cast<std::ptrdiff_t>(common));
+    out << fmt::format("# every case: {}{}\n",
+                       f.case_file.empty() ? std::string("paper defaults") : f.case_file.string(),
+                       shared.empty() ? std::string() : fmt::format(" --set {}", fmt::join(shared, " --set ")));
+  }
   std::size_t w = 4;  // the name column fits the longest name
   for (const auto& c : study.cases) w = std::max(w, c.name.size());
   out << fmt::format("{:<{}} {:>9} {:>9} {:>10} {:>12}  {}{}\n", "name", w, "particles", "steps",
-                     "p-steps", "est. time", with_status ? "status      " : "", "groups: varied");
+                     "p-steps", "est. time", with_status ? "status      " : "", "groups: overrides");
   double total_ps = 0, total_s = 0, left_s = 0;
   int left = 0;
   for (const auto& c : study.cases) {
@@ -337,7 +352,10 @@ void print_dry_run(const Study& study, double rate, std::ostream& out, const fs:
     out << fmt::format("{:<{}} {:>9.0f} {:>9.0f} {:>10.3g} {:>12}  {}{}: {}\n", c.name, w,
                        e.particles, e.steps, e.particle_steps, format_duration(e.seconds), status,
                        fmt::join(c.groups, ","),
-                       c.varied.empty() ? std::string("(base)") : fmt::format("{}", fmt::join(c.varied, " ")));
+                       c.overrides.size() <= common
+                           ? std::string("(base)")
+                           : fmt::format("{}", fmt::join(c.overrides.begin() + static_cast<std::ptrdiff_t>(common),
+                                                         c.overrides.end(), " ")));
   }
   out << fmt::format("total: {} cases, {:.3g} particle-steps, {} of run time at {:.3g} "
                      "particle-steps/s (divide by --jobs for wall time)\n",

@@ -270,6 +270,8 @@ TEST(StudyErrors, OneClearMessageEach) {
   EXPECT_HAS(error_of("[[axis]]\nkey = \"flow.pressure\"\nvalues = [1]\n[[group]]\nname = \"g\"\n"),
              "cannot be combined with [[group]]");
   EXPECT_HAS(error_of("[base]\npressure = 5\n"), "neither 'case' nor section.key");
+  EXPECT_HAS(error_of("[base]\nflow.slip_velocity = 0.1\nflow.slip_velocity_scaled = 1\n"),
+             "gives both flow.slip_velocity and flow.slip_velocity_scaled");
 }
 
 TEST(StudyCost, MatchesTheDocumentedFormula) {
