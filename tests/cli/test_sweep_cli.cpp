@@ -214,7 +214,7 @@ values = [0, 1]
 
 TEST(SweepCli, KillTheSweepThenRestartIt) {
   const auto dir = sweep_dir("kill");
-  const auto runner = stand_in(dir, "touch \"$out/checkpoint.bin\"\nsleep 0.5\n" + std::string(kSummary));
+  const auto runner = stand_in(dir, "touch \"$out/checkpoint.bin\"\nsleep 1\n" + std::string(kSummary));
   const auto study = study_file(dir, 4);
   const auto out = dir / "o";
   const pid_t pid = ::fork();
@@ -244,7 +244,7 @@ TEST(SweepCli, KillTheSweepThenRestartIt) {
   ::kill(pid, SIGKILL);
   int st = 0;
   ::waitpid(pid, &st, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // an orphan would finish by now
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // an orphan would finish by now
   EXPECT_EQ(summaries(), 1);
   const auto before = calls();
 

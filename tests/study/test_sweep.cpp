@@ -207,7 +207,7 @@ TEST(Sweep, NeverRunsMoreThanJobsAtOnce) {
   const auto runner = write_runner(
       dir, "mkdir -p \"$out/../../running\"; touch \"$out/../../running/$case\"\n"
            "ls \"$out/../../running\" | wc -l >> \"$out/../../concurrency.txt\"\n"
-           "sleep 0.3\nrm \"$out/../../running/$case\"\n" + std::string(kWriteSummary));
+           "sleep 0.5\nrm \"$out/../../running/$case\"\n" + std::string(kWriteSummary));
   std::ostringstream progress;
   const auto rep = st::run_sweep(study_of(6), options(dir / "out", runner, 2), progress);
   EXPECT_EQ(rep.succeeded, 6);
@@ -219,8 +219,8 @@ TEST(Sweep, NeverRunsMoreThanJobsAtOnce) {
 TEST(Sweep, KillMidwayThenRestartResumesAndSkips) {
   const auto dir = fresh_dir("kill");
   const auto s = study_of(4);
-  // A run checkpoints at once, works 0.4 s, then writes its summary.
-  const auto runner = write_runner(dir, "touch \"$out/checkpoint.bin\"\nsleep 0.4\n" + std::string(kWriteSummary));
+  // A run checkpoints at once, works 0.8 s, then writes its summary.
+  const auto runner = write_runner(dir, "touch \"$out/checkpoint.bin\"\nsleep 0.8\n" + std::string(kWriteSummary));
   const auto out = dir / "out";
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -252,7 +252,7 @@ TEST(Sweep, KillMidwayThenRestartResumesAndSkips) {
   ::waitpid(child, &status, 0);
   EXPECT_TRUE(WIFSIGNALED(status));
   // The killed sweep's run dies with it (no late summary from an orphan).
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   EXPECT_FALSE(fs::exists(c1 / "summary.json"));
   EXPECT_EQ(st::case_status(c1), "incomplete");
 
