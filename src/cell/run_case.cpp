@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "cell/shear_cell.hpp"
+#include "measure/microstructure.hpp"
 #include "stats/correlated_mean.hpp"
 
 namespace granlift::cell {
@@ -55,12 +56,31 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   ShearCell cell(c);
   auto& sim = cell.sim();
   std::vector<measure::Sample> samples;
+  // --- microstructure (issue 6): surface maps, xz field, snapshots ---
+  const auto& sc0 = cell.scales();
+  measure::MicrostructureSettings ms;
+  ms.out_dir = out_dir;
+  ms.surface_bins = c.output.surface_bins;
+  ms.intruder_radius = 0.5 * sc0.d_i;
+  ms.field = {.bin = c.output.field_bin * sc0.d, .slab_half_width = 0.5 * sc0.d,
+              .length = sc0.length, .half_height = 0.5 * sc0.height + sc0.d};
+  ms.snapshot_every = c.output.snapshot_interval > 0
+                          ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / sim.dt))
+                          : 0;
+  ms.dt = sim.dt;
+  ms.path_spacing = 0.25 * sc0.d_i;
+  ms.path_z_max = 2.5 * sc0.d_i;
+  measure::Microstructure micro(ms);
+  // ---
   bool resumed = false;
   if (resume && fs::exists(ckpt)) {
-    cell.read_checkpoint(ckpt, samples);
+    std::string micro_state;
+    cell.read_checkpoint(ckpt, samples, &micro_state);
+    micro.deserialize(micro_state);
     resumed = true;
   } else {
     sim.setup();
+    micro.maybe_snapshot(0, sim.particles);
   }
   {
     std::ofstream(fs::path(out_dir) / "case.resolved.toml") << io::case_to_toml(c);
@@ -83,15 +103,19 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     const std::uint64_t next = sim.step_count + 1;
     if (ckpt_every && next % ckpt_every == 0 && next < total) sim.rebuild_next_step = true;
     const auto t0 = std::chrono::steady_clock::now();
+    sim.record_intruder_contacts = cell.phase() >= 2;  // the step may end in phase 3
     cell.step();
     const int ph = cell.phase();
     if (ph == 3) {
       ++measure_steps;
       measure_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-    if (sample_every && sim.step_count % sample_every == 0) samples.push_back(cell.sample());
+    const bool sample_now = sample_every && sim.step_count % sample_every == 0;
+    if (sample_now) samples.push_back(cell.sample());
+    micro.after_step(sim.step_count, ph, sample_now, sim.particles, sim.box, sim.neighbors,
+                     sim.materials, cell.intruder_index(), sim.intruder_contacts);
     if (ckpt_every && sim.step_count % ckpt_every == 0 && sim.step_count < total) {
-      cell.write_checkpoint(ckpt, samples);
+      cell.write_checkpoint(ckpt, samples, micro.serialize());
       measure::write_timeseries(ts_path, samples);
     }
     const auto now = std::chrono::steady_clock::now();
@@ -164,6 +188,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                 {"angular_velocity", "rad/s"}, {"time", "s"}};
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);
+  micro.write_outputs();  // surface.csv/.vtp, field_xz.csv, pathlines.csv (issue 6)
   write_json_atomically(summary_path, j);
   return j;
 }

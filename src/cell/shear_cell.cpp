@@ -317,7 +317,8 @@ constexpr char kMagic[16] = "GRANLIFT-CKPT-1";
 }  // namespace
 
 void ShearCell::write_checkpoint(const std::string& path,
-                                 const std::vector<measure::Sample>& samples) const {
+                                 const std::vector<measure::Sample>& samples,
+                                 const std::string& extra) const {
   nlohmann::json h;
   h["case"] = io::case_to_json(spec_);
   h["version"] = GRANLIFT_VERSION;
@@ -345,13 +346,15 @@ void ShearCell::write_checkpoint(const std::string& path,
     put(f, p.tag);
     put(f, sim_.neighbors.export_history(p));
     put(f, samples);
+    put(f, std::vector<char>(extra.begin(), extra.end()));
     f.flush();
     if (!f) throw std::runtime_error("checkpoint write failed: " + tmp);
   }
   std::filesystem::rename(tmp, path);  // atomic: a reader sees old or new, never half
 }
 
-void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples) {
+void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
+                                std::string* extra) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot read checkpoint " + path);
   char magic[16] = {};
@@ -377,6 +380,9 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
   std::vector<neighbor::VerletList::HistoryEntry> hist;
   get(f, hist);
   get(f, samples);
+  std::vector<char> extra_bytes;
+  get(f, extra_bytes);
+  if (extra) extra->assign(extra_bytes.begin(), extra_bytes.end());
   sim_.time = h["time"].get<double>();
   sim_.step_count = h["step_count"].get<std::uint64_t>();
   walls_.half_gap = h["walls"][0]; walls_.velocity = h["walls"][1]; walls_.mass = h["walls"][2];

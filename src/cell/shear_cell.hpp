@@ -54,8 +54,12 @@ class ShearCell {
   measure::Sample sample() const;
 
   // Checkpoint: the whole state, so that a resumed run continues bitwise.
-  void write_checkpoint(const std::string& path, const std::vector<measure::Sample>& samples) const;
-  void read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples);
+  // `extra`: opaque bytes stored after the samples (the microstructure
+  // accumulators of run_case, issue 6); read back into *extra if given.
+  void write_checkpoint(const std::string& path, const std::vector<measure::Sample>& samples,
+                        const std::string& extra = {}) const;
+  void read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
+                       std::string* extra = nullptr);
 
   std::size_t intruder_index() const { return intruder_; }
 

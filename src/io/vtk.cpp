@@ -115,7 +115,7 @@ bool write_pvd(const std::string& path, const std::vector<std::pair<double, std:
   return atomically(path, [&](std::ofstream& f) {
     f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
     for (const auto& [t, file] : entries)
-      f << fmt::format("  <DataSet timestep=\"{:.17g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+      f << fmt::format("  <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
     f << "</Collection>\n</VTKFile>\n";
   });
 }

@@ -1,0 +1,62 @@
+#pragma once
+// The microstructure outputs of a run (issue 6; He et al. JFM §3.4-3.5):
+// the intruder surface stress maps (every step of the measure phase), the
+// xz flow field (every sample of the measure phase) with its pathlines,
+// and the ParaView particle snapshots (every output.snapshot_interval, all
+// phases). run_case owns one, feeds it after each step, stores its state
+// in the checkpoint and asks it to write its files at the end.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "contact/material.hpp"
+#include "contact/pair_forces.hpp"
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "measure/flow_field.hpp"
+#include "measure/surface_map.hpp"
+#include "neighbor/verlet_list.hpp"
+
+namespace granlift::measure {
+
+struct MicrostructureSettings {
+  std::string out_dir;
+  int surface_bins = 400;
+  double intruder_radius = 0.0075;  // m
+  FlowFieldSettings field;
+  std::uint64_t snapshot_every = 0;  // steps; 0 = no snapshots
+  double dt = 1e-5;                  // s, time step (snapshot times)
+  // Pathlines (fig 9): seeds every `path_spacing` in |z| <= path_z_max,
+  // points every 0.05 s / 5 (the figure marks every 0.05 s), at most
+  // path_t_max seconds per line.
+  double path_spacing = 0.0025, path_z_max = 0.03, path_t_max = 20.0, path_dt = 0.01;
+};
+
+class Microstructure {
+ public:
+  explicit Microstructure(const MicrostructureSettings& s);
+
+  // After each step: `step` is the step count now, `phase` the phase now,
+  // `sample_now` whether run_case takes a sample at this step.
+  void after_step(std::uint64_t step, int phase, bool sample_now, const Particles& p,
+                  const Box& box, const neighbor::VerletList& list,
+                  const contact::MaterialTable& materials, std::size_t intruder,
+                  const std::vector<contact::IntruderContact>& contacts);
+  // A snapshot now if `step` is on the snapshot grid (also used for step 0).
+  void maybe_snapshot(std::uint64_t step, const Particles& p);
+  // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv.
+  void write_outputs() const;
+
+  const SurfaceMap& surface() const { return surface_; }
+  const FlowField& field() const { return field_; }
+
+  std::string serialize() const;
+  void deserialize(const std::string& bytes);
+
+ private:
+  MicrostructureSettings s_;
+  SurfaceMap surface_;
+  FlowField field_;
+};
+
+}  // namespace granlift::measure

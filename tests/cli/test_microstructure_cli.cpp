@@ -1,0 +1,98 @@
+// granlift run's microstructure outputs (issue 6): surface.csv/.vtp,
+// field_xz.csv, pathlines.csv, snapshots + snapshots.pvd; a run killed in
+// the measure phase and resumed writes them bitwise identical.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kTinyCase = R"(
+[intruder]
+size_ratio = 1
+[flow]
+slip_velocity_scaled = 1.0
+[domain]
+length = 4
+width = 4
+height = 12
+[controller]
+exclusion_radius = 1
+[run]
+pressure_time = 0.05
+settle_time = 0.02
+measure_time = 0.3
+threads = 1
+[output]
+checkpoint_interval = 0.02
+snapshot_interval = 0.1
+surface_bins = 96
+field_bin = 1.0
+)";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("granlift-test-micro-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(GRANLIFT_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
+  const auto d = scratch("resume");
+  std::ofstream(d / "case.toml") << kTinyCase;
+  const std::string c = (d / "case.toml").string();
+  const fs::path a = d / "a", b = d / "b";
+  ASSERT_EQ(run("run " + c + " --quiet --out " + a.string()), 0);
+  for (const char* f : {"surface.csv", "surface.vtp", "field_xz.csv", "pathlines.csv", "snapshots.pvd"})
+    EXPECT_TRUE(fs::exists(a / f)) << f;
+  // Snapshots at t = 0, 0.1, 0.2, 0.3 s (0.37 s in all).
+  const std::string pvd = slurp(a / "snapshots.pvd");
+  EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n'), 5 + 4);  // 5 XML lines + 4 data sets
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(fs::exists(a / "snapshots" / ("snap_00000" + std::to_string(k) + ".vtp")));
+  EXPECT_NE(pvd.find("timestep=\"0.1\""), std::string::npos);
+  const std::string surf = slurp(a / "surface.csv");
+  EXPECT_EQ(surf.substr(0, surf.find('\n')),
+            "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z");
+  EXPECT_EQ(std::count(surf.begin(), surf.end(), '\n'), 2 + 96);
+
+  // Kill B in the measure phase (> 0.15 s: timeseries lines > 150) after
+  // a checkpoint, then resume.
+  const std::string kill_script =
+      "bash -c '" + std::string(GRANLIFT_BINARY) + " run " + c + " --quiet --out " + b.string() +
+      " >/dev/null 2>&1 & pid=$!; for i in $(seq 1 6000); do "
+      "if [ -f " + (b / "checkpoint.bin").string() + " ] && [ $(grep -c . " + (b / "timeseries.csv").string() +
+      " 2>/dev/null || echo 0) -gt 150 ]; then break; fi; sleep 0.01; done; kill -9 $pid; wait $pid 2>/dev/null; true'";
+  ASSERT_EQ(std::system(kill_script.c_str()), 0);
+  ASSERT_TRUE(fs::exists(b / "checkpoint.bin"));
+  ASSERT_FALSE(fs::exists(b / "summary.json")) << "the run finished before it could be killed";
+  ASSERT_FALSE(fs::exists(b / "surface.csv"));
+  ASSERT_EQ(run("run " + c + " --quiet --resume --out " + b.string()), 0);
+  for (const char* f : {"surface.csv", "surface.vtp", "field_xz.csv", "pathlines.csv", "snapshots.pvd"})
+    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs after kill + resume";
+  EXPECT_EQ(slurp(a / "snapshots" / "snap_000003.vtp"), slurp(b / "snapshots" / "snap_000003.vtp"));
+  fs::remove_all(d);
+}
