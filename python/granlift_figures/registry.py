@@ -54,7 +54,7 @@ class Context:
 
 def all_figures():
     """Import every figure module (each registers its figures)."""
-    from . import figs_lift, figs_free, figs_drag, figs_fluid  # noqa: F401
+    from . import figs_lift, figs_free, figs_drag, figs_fluid, figs_micro  # noqa: F401
     return OrderedDict(sorted(REGISTRY.items(), key=lambda kv: _order(kv[0])))
 
 
