@@ -21,6 +21,9 @@ sys.path.insert(0, PYDIR)
 import synth  # noqa: E402
 
 FIGURES = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig11c", "fig12a", "figA1"]
+# Microstructure figures (figs_micro; tested in test_figs_micro.py): drawn from
+# per-case surface/field files, which these synthetic studies do not have.
+MICRO = ["fig9", "fig10", "fig11a", "fig12bg", "fig13", "fig14"]
 
 
 def _has_plotting(py):
@@ -98,7 +101,7 @@ class FullStudy(unittest.TestCase):
             for p in paths:
                 self.assertTrue(os.path.isfile(p), p)
                 (check_png if p.endswith(".png") else check_pdf)(self, p)
-        self.assertIn("9 written, 0 skipped, 0 failed", out)
+        self.assertIn("9 written, %d skipped, 0 failed" % len(MICRO), out)
 
     def test_no_theory_notes_when_theory_available(self):
         self.assertNotIn("theory curves omitted", self.proc.stdout)
@@ -128,7 +131,7 @@ class PartialAndBadInput(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         for name in FIGURES:
             self.assertRegex(p.stdout, r"(?m)^%s: skipped, \S" % name)
-        self.assertIn("0 written, 9 skipped, 0 failed", p.stdout)
+        self.assertIn("0 written, %d skipped, 0 failed" % (9 + len(MICRO)), p.stdout)
         self.assertFalse([f for f in os.listdir(os.path.join(d, "figures"))
                           if f.endswith(".png")])
 
@@ -325,7 +328,8 @@ class Units(unittest.TestCase):
 
     def test_registry_order_and_names(self):
         from granlift_figures.registry import all_figures
-        self.assertEqual(list(all_figures()), FIGURES)
+        from granlift_figures.registry import _order
+        self.assertEqual(list(all_figures()), sorted(FIGURES + MICRO, key=_order))
 
 
 if __name__ == "__main__":
