@@ -192,7 +192,9 @@ def sphere_row(ctx, cases, cols, labels, stem, title_fmt, diverging, first_lette
     letter = ord(first_letter)
     for r, col in enumerate(cols):
         vals = np.concatenate([mirrored(s, col).ravel() for s in surfs])
-        vmax = float(np.nanmax(np.abs(vals))) or 1.0
+        # 98th percentile: a few bins with rare hard contacts would otherwise
+        # set the scale (the colour bar is extended beyond it).
+        vmax = float(np.nanpercentile(np.abs(vals), 98)) or float(np.nanmax(np.abs(vals))) or 1.0
         if diverging:
             norm, cmap = TwoSlopeNorm(vcenter=0.0, vmin=-vmax, vmax=vmax), "PuOr_r"
         else:
@@ -204,7 +206,8 @@ def sphere_row(ctx, cases, cols, labels, stem, title_fmt, diverging, first_lette
             t = titles[k] if titles else title_fmt % c.slip_scaled
             ax.set_title("(%s) %s" % (chr(letter), t), fontsize=7.5)
             letter += 1
-        cb = fig.colorbar(pc, ax=list(axes[r]), shrink=0.85, pad=0.02)
+        cb = fig.colorbar(pc, ax=list(axes[r]), shrink=0.85, pad=0.02,
+                          extend="both" if diverging else "max")
         cb.set_label(labels[r] + " (Pa)")
     fig.text(0.02, 0.01, r"view from $-y$: $x$ right, $z$ up", fontsize=6.5)
     ctx.save(fig, stem)

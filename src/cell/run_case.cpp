@@ -69,7 +69,9 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                           : 0;
   ms.dt = sim.dt;
   ms.path_spacing = 0.25 * sc0.d_i;
-  ms.path_z_max = 2.5 * sc0.d_i;
+  // Seeds up to above the zero-velocity plane z = u_s / gamma0 (fig 9).
+  ms.path_z_max = std::max(2.5 * sc0.d_i, 1.2 * std::abs(c.flow.slip_velocity) / c.flow.shear_rate +
+                                              2.0 * sc0.d);
   measure::Microstructure micro(ms);
   // ---
   bool resumed = false;
