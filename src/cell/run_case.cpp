@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "cell/shear_cell.hpp"
 #include "measure/microstructure.hpp"
+#include "measure/velocity_profile.hpp"
 #include "stats/correlated_mean.hpp"
 
 namespace granlift::cell {
@@ -74,11 +76,33 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                                               2.0 * sc0.d);
   measure::Microstructure micro(ms);
   // ---
+  // Mean velocity profile u(z) over the measure phase, bins of d.
+  const double hz = 0.5 * sc0.height + 2.0 * sc0.d;
+  measure::VelocityProfile profile(-hz, hz, sc0.d);
+  // The checkpoint's extra block: [micro length][micro][profile sums][profile counts].
+  auto pack_extra = [&]() {
+    const std::string m = micro.serialize();
+    std::string e(sizeof(std::uint64_t), '\0');
+    const std::uint64_t len = m.size();
+    std::memcpy(e.data(), &len, sizeof len);
+    e += m;
+    for (auto* v : {&profile.sums(), &profile.counts()})
+      e.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+    return e;
+  };
   bool resumed = false;
   if (resume && fs::exists(ckpt)) {
-    std::string micro_state;
-    cell.read_checkpoint(ckpt, samples, &micro_state);
-    micro.deserialize(micro_state);
+    std::string extra;
+    cell.read_checkpoint(ckpt, samples, &extra);
+    std::uint64_t len = 0;
+    const std::size_t nb = profile.sums().size() * sizeof(double);
+    if (extra.size() < sizeof len) throw std::runtime_error("checkpoint: missing measurement block");
+    std::memcpy(&len, extra.data(), sizeof len);
+    if (extra.size() != sizeof len + len + 2 * nb)
+      throw std::runtime_error("checkpoint: measurement block of the wrong size");
+    micro.deserialize(extra.substr(sizeof len, len));
+    std::memcpy(profile.sums().data(), extra.data() + sizeof len + len, nb);
+    std::memcpy(profile.counts().data(), extra.data() + sizeof len + len + nb, nb);
     resumed = true;
   } else {
     sim.setup();
@@ -114,10 +138,11 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     }
     const bool sample_now = sample_every && sim.step_count % sample_every == 0;
     if (sample_now) samples.push_back(cell.sample());
+    if (sample_now && ph == 3) profile.add(sim.particles);
     micro.after_step(sim.step_count, ph, sample_now, sim.particles, sim.box, sim.neighbors,
                      sim.materials, cell.intruder_index(), sim.intruder_contacts);
     if (ckpt_every && sim.step_count % ckpt_every == 0 && sim.step_count < total) {
-      cell.write_checkpoint(ckpt, samples, micro.serialize());
+      cell.write_checkpoint(ckpt, samples, pack_extra());
       measure::write_timeseries(ts_path, samples);
     }
     const auto now = std::chrono::steady_clock::now();
@@ -186,6 +211,20 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
       {"threads", omp_get_max_threads()},
       {"resumed", resumed},
       {"neighbor_builds", sim.neighbors.builds()}};
+  {
+    // The linear profile away from the intruder (|z| > exclusion radius) and
+    // the walls (4 d): slope vs gamma0, zero vs -u0/gamma0.
+    const double z_in = c.controller.exclusion_radius * sc.d_i;
+    const double z_out = cell.sample().z_top - 4.0 * sc.d;
+    const auto line = profile.fit(z_in, z_out);
+    j["profile"] = {{"slope", line.slope},
+                    {"slope_relative_to_shear_rate", line.slope / c.flow.shear_rate},
+                    {"zero_velocity_z", line.zero},
+                    {"expected_zero_velocity_z", -c.u0() / c.flow.shear_rate},
+                    {"bins_fitted", line.bins},
+                    {"fit_range_abs_z", {z_in, z_out}}};
+    profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
+  }
   j["units"] = {{"lift", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
                 {"angular_velocity", "rad/s"}, {"time", "s"}};
   if (!measure::write_timeseries(ts_path, samples))

@@ -11,12 +11,18 @@ struct WallPair {
   double mass = 0.0;          // of one wall, kg
   double area = 0.0;          // l_x l_y, m2
   double pressure = 0.0;      // P0, Pa
+  // Viscous damping of the wall motion, -M w / damping_time: it removes the
+  // fast bouncing of the light walls on the bed, so that the gap at the end
+  // of phase 1 is a clean time average (trap a of issue 3), without changing
+  // the mean pressure (the term vanishes when the walls are at rest).
+  double damping_time = 0.005;  // s
 
   // One step of the pressure-controlled phase given the contact forces on
   // the walls (z components, N). Semi-implicit Euler: the new velocity
   // moves the walls in the next drift.
   void pressure_step(double force_top_z, double force_bottom_z, double dt) {
-    const double f = 0.5 * (force_top_z - force_bottom_z) - pressure * area;
+    const double f = 0.5 * (force_top_z - force_bottom_z) - pressure * area -
+                     mass * velocity / damping_time;
     velocity += dt * f / mass;
   }
 };

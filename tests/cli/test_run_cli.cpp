@@ -26,11 +26,11 @@ slip_velocity_scaled = 1.0
 [domain]
 length = 4
 width = 4
-height = 12
+height = 16
 [controller]
 exclusion_radius = 1
 [run]
-pressure_time = 0.05
+pressure_time = 0.15
 settle_time = 0.02
 measure_time = 0.3
 threads = 1
@@ -85,6 +85,12 @@ TEST(RunCli, TinyCellWritesSummaryAndTimeseries) {
   EXPECT_LT(P, 3000.0);
   // u_s > 0: the bed streams past the fixed intruder at -u_s, so the drag is along -x.
   EXPECT_LT(j["measure"]["drag"]["mean"].get<double>(), 0.0);
+  // The controller keeps the imposed linear profile away from the intruder.
+  EXPECT_GE(j["profile"]["bins_fitted"].get<int>(), 3);
+  EXPECT_NEAR(j["profile"]["slope_relative_to_shear_rate"].get<double>(), 1.0, 0.1);
+  EXPECT_NEAR(j["profile"]["zero_velocity_z"].get<double>(),
+              j["profile"]["expected_zero_velocity_z"].get<double>(), 0.005);  // tiny box: within d
+  EXPECT_TRUE(fs::exists(d / "out" / "velocity_profile.csv"));
   const std::string ts = slurp(d / "out" / "timeseries.csv");
   EXPECT_NE(ts.find("time,phase,intruder_fx"), std::string::npos);
   EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 300);
