@@ -45,9 +45,11 @@ PY
   for np in 1 2; do
     (cd "$dir/liggghts" && /usr/bin/time -v -o "../time-liggghts-$np.txt" \
        mpirun --oversubscribe -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)
-    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" >> "$out/results.jsonl" <<'PY'
+    cpu=$(awk -F: '/User time|System time/ {s += $2} END {print s}' "$dir/time-liggghts-$np.txt")
+    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" "$cpu" >> "$out/results.jsonl" <<'PY'
 import json, re, statistics, sys
 log, peak, R, np_, steps = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+cpu = float(sys.argv[6])  # whole process, all ranks: setup + every timed run
 loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in
          re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", open(log).read())]
 timed = [l for l in loops if l[1] == steps]
@@ -56,24 +58,27 @@ print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": 
                   "particles": timed[0][2], "steps": steps, "repeats": len(timed),
                   "particle_steps_per_second": statistics.median(rates), "rates": rates,
                   "wall_seconds_median": statistics.median([l[0] for l in timed]),
-                  "peak_memory_kb": peak * np_}))
+                  "peak_memory_kb": peak * np_,
+                  # upper bound on CPU per step (includes read_data and setup)
+                  "particle_steps_per_cpu_second": timed[0][2] * steps * len(timed) / cpu}))
 PY
   done
 done
 python3 - "$out/results.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-print(f"{'code':9s} {'R':>3s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'MB':>7s} {'B/particle':>10s}")
+print(f"{'code':9s} {'R':>3s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'p-steps/cpu-s':>13s} {'MB':>7s} {'B/particle':>10s}")
 for r in rows:
     w = r.get("threads", r.get("mpi_ranks"))
     print(f"{r['code']:9s} {r['size_ratio']:3.0f} {w:7d} {r['particles']:9d} {r['steps']:6d} {r['wall_seconds_median']:8.2f} "
-          f"{r['particle_steps_per_second']:10.3g} {r['peak_memory_kb']/1024:7.1f} {r['peak_memory_kb']*1024/r['particles']:10.0f}")
+          f"{r['particle_steps_per_second']:10.3g} {r.get('particle_steps_per_cpu_second', 0):13.3g} {r['peak_memory_kb']/1024:7.1f} {r['peak_memory_kb']*1024/r['particles']:10.0f}")
 by = {(r["code"], r["size_ratio"], r.get("threads", r.get("mpi_ranks"))): r for r in rows}
 for R in sorted({r["size_ratio"] for r in rows}):
     for w in (1, 2):
         g, l = by.get(("granlift", R, w)), by.get(("liggghts", R, w))
         if g and l:
-            print(f"R={R:.0f}, {w} core(s): granlift / LIGGGHTS = {g['particle_steps_per_second']/l['particle_steps_per_second']:.2f}")
+            print(f"R={R:.0f}, {w} core(s): granlift / LIGGGHTS = {g['particle_steps_per_second']/l['particle_steps_per_second']:.2f} (wall), "
+                  f"{g['particle_steps_per_cpu_second']/l['particle_steps_per_cpu_second']:.2f} (CPU time)")
     g1, g2 = by.get(("granlift", R, 1)), by.get(("granlift", R, 2))
     if g1 and g2:
         print(f"R={R:.0f}: granlift 2-thread / 1-thread = {g2['particle_steps_per_second']/g1['particle_steps_per_second']:.2f}")

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -129,13 +130,17 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     sim.setup();
     for (long k = 0; k < o->warmup + 40; ++k) cell.step();
     if (!o->liggghts_dir.empty()) write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats);
-    std::vector<double> rates;
+    std::vector<double> rates, cpu_rates;
     const std::size_t builds0 = sim.neighbors.builds();
     for (int r = 0; r < o->repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       for (long k = 0; k < o->steps; ++k) cell.step();
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      // Process CPU time (all threads): robust to other jobs on the machine.
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / el);
+      cpu_rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / cpu);
     }
     std::vector<double> sorted = rates;
     std::sort(sorted.begin(), sorted.end());
@@ -148,6 +153,11 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                         {"particle_steps_per_second", sorted[sorted.size() / 2]},
                         {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
                         {"rates", rates},
+                        {"particle_steps_per_cpu_second", [&] {
+                           auto v = cpu_rates;
+                           std::sort(v.begin(), v.end());
+                           return v[v.size() / 2];
+                         }()},
                         {"neighbor_builds", sim.neighbors.builds() - builds0},
                         {"pairs", sim.neighbors.pair_count()},
                         {"skin", sim.neighbors.settings().skin},
