@@ -11,22 +11,6 @@ namespace granlift::contact {
 
 namespace {
 
-inline PairState make_state(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
-  PairState s;
-  s.dx = box.minimum_image(p.x[i] - p.x[j], 0);
-  s.dy = box.minimum_image(p.y[i] - p.y[j], 1);
-  s.dz = box.minimum_image(p.z[i] - p.z[j], 2);
-  s.ri = p.radius[i];
-  s.rj = p.radius[j];
-  s.vx = p.vx[i] - p.vx[j];
-  s.vy = p.vy[i] - p.vy[j];
-  s.vz = p.vz[i] - p.vz[j];
-  s.wix = p.wx[i]; s.wiy = p.wy[i]; s.wiz = p.wz[i];
-  s.wjx = p.wx[j]; s.wjy = p.wy[j]; s.wjz = p.wz[j];
-  s.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
-  return s;
-}
-
 inline void add_pair(double* bi, double* bj, const PairForce& f) {
   bi[0] += f.fx; bi[1] += f.fy; bi[2] += f.fz;
   bi[3] += f.tix; bi[4] += f.tiy; bi[5] += f.tiz;
@@ -48,7 +32,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
       for (std::uint32_t k = k0; k < k1; ++k) {
         const std::uint32_t j = list.partner[k];
-        const PairState s = make_state(p, box, i, j);
+        const PairState s = pair_state(p, box, i, j);
         if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
                            &list.history[3 * k], f))
           continue;
@@ -72,7 +56,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
         const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
         for (std::uint32_t k = k0; k < k1; ++k) {
           const std::uint32_t j = list.partner[k];
-          const PairState s = make_state(p, box, i, j);
+          const PairState s = pair_state(p, box, i, j);
           if (hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
                             &list.history[3 * k], f))
             add_pair(&buf[6 * i], &buf[6 * j], f);
@@ -95,7 +79,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   PairForce f;
   for (std::size_t k = 0; k < list.tracked_i.size(); ++k) {
     const std::uint32_t i = list.tracked_i[k], j = list.tracked_j[k];
-    const PairState s = make_state(p, box, i, j);
+    const PairState s = pair_state(p, box, i, j);
     if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
                        &list.tracked_history[3 * k], f))
       continue;
@@ -120,7 +104,7 @@ void ReferenceForces::compute(Particles& p, const Box& box, const MaterialTable&
     for (std::size_t j = 0; j < n; ++j) {
       if (p.tag[i] >= p.tag[j]) continue;  // each pair once, i = lower tag
       if (p.inv_mass_contact[i] == 0.0 && p.inv_mass_contact[j] == 0.0) continue;
-      const PairState s = make_state(p, box, i, j);
+      const PairState s = pair_state(p, box, i, j);
       const double reach = s.ri + s.rj;
       if (s.dx * s.dx + s.dy * s.dy + s.dz * s.dz >= reach * reach) continue;  // history stays 0
       const Key key{p.tag[i], p.tag[j]};

@@ -15,6 +15,24 @@
 
 namespace granlift::contact {
 
+// The contact law's input for the pair (i, j) of a particle set: one place
+// that turns SoA state into a PairState (minimum image included).
+inline PairState pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
+  PairState s;
+  s.dx = box.minimum_image(p.x[i] - p.x[j], 0);
+  s.dy = box.minimum_image(p.y[i] - p.y[j], 1);
+  s.dz = box.minimum_image(p.z[i] - p.z[j], 2);
+  s.ri = p.radius[i];
+  s.rj = p.radius[j];
+  s.vx = p.vx[i] - p.vx[j];
+  s.vy = p.vy[i] - p.vy[j];
+  s.vz = p.vz[i] - p.vz[j];
+  s.wix = p.wx[i]; s.wiy = p.wy[i]; s.wiz = p.wz[i];
+  s.wjx = p.wx[j]; s.wjy = p.wy[j]; s.wjz = p.wz[j];
+  s.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
+  return s;
+}
+
 // One contact on an intruder, for surface-stress maps and diagnostics.
 struct IntruderContact {
   std::uint32_t intruder_tag, partner_tag;

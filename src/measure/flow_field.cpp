@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "contact/hertz_mindlin.hpp"
+#include "contact/pair_forces.hpp"
 
 namespace granlift::measure {
 
@@ -57,18 +58,7 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
 
   // Per-particle trace virial sum_c r_pc . f_c = -c_p F_n (see header).
   auto pair = [&](std::size_t i, std::size_t j, const double* hist, bool add_i) {
-    contact::PairState st;
-    st.dx = box.minimum_image(p.x[i] - p.x[j], 0);
-    st.dy = box.minimum_image(p.y[i] - p.y[j], 1);
-    st.dz = box.minimum_image(p.z[i] - p.z[j], 2);
-    st.ri = p.radius[i];
-    st.rj = p.radius[j];
-    st.vx = p.vx[i] - p.vx[j];
-    st.vy = p.vy[i] - p.vy[j];
-    st.vz = p.vz[i] - p.vz[j];
-    st.wix = p.wx[i]; st.wiy = p.wy[i]; st.wiz = p.wz[i];
-    st.wjx = p.wx[j]; st.wjy = p.wy[j]; st.wjz = p.wz[j];
-    st.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
+    const contact::PairState st = contact::pair_state(p, box, i, j);
     if (!(st.inv_mass_sum > 0)) return;  // two prescribed bodies: no force law
     double shear[3] = {hist[0], hist[1], hist[2]};  // a copy: the run's history is untouched
     contact::PairForce f;
