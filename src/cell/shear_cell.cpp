@@ -240,10 +240,27 @@ void ShearCell::post_force(integrate::Simulation& s) {
       target_half_gap_ = gap_time_ > 0 ? gap_sum_ / gap_time_ : walls_.half_gap;
       gap_frozen_ = true;
     }
-    // Relax to the target gap with time constant tau, then hold it.
+    // Relax to the target gap with time constant tau. Then, during the
+    // settle phase up to its last quarter, trim the gap slowly on the
+    // running-average wall pressure: the time-averaged gap of phase 1 alone
+    // leaves P 10-20 % off P0 (the pressure is a steep, convex function of
+    // the gap, and the bed still compacts). The measure phase is then
+    // strictly fixed-volume.
     const double tau = std::min(0.02, std::max(spec_.run.settle_time, dt) / 20.0);
     const double since = static_cast<double>(s.step_count) * dt - Tp;
-    walls_.velocity = since < 10.0 * tau ? (target_half_gap_ - walls_.half_gap) / tau : 0.0;
+    const double P0 = spec_.flow.pressure;
+    const double p_now = 0.5 * (ft - fb) / walls_.area;
+    constexpr double kEmaTime = 0.05;  // s
+    constexpr double kTrimRate = 0.05; // 1/s: relative gap rate per unit relative pressure error
+    if (since < 10.0 * tau) {
+      walls_.velocity = (target_half_gap_ - walls_.half_gap) / tau;
+      pressure_ema_ = P0;
+    } else if (ph == 2 && since < 0.75 * spec_.run.settle_time) {
+      pressure_ema_ += (p_now - pressure_ema_) * dt / kEmaTime;
+      walls_.velocity = -kTrimRate * walls_.half_gap * (P0 - pressure_ema_) / P0;
+    } else {
+      walls_.velocity = 0.0;
+    }
   }
   const double g0 = spec_.flow.shear_rate, u0 = spec_.u0();
   const double h = walls_.half_gap;
@@ -326,7 +343,7 @@ void ShearCell::write_checkpoint(const std::string& path,
   h["step_count"] = sim_.step_count;
   h["threads"] = omp_get_max_threads();
   h["walls"] = {walls_.half_gap, walls_.velocity, walls_.mass};
-  h["gap"] = {gap_sum_, gap_time_, target_half_gap_, gap_frozen_ ? 1.0 : 0.0};
+  h["gap"] = {gap_sum_, gap_time_, target_half_gap_, gap_frozen_ ? 1.0 : 0.0, pressure_ema_};
   h["forces"] = {ifx_, ify_, ifz_, ity_, wall_fz_top_, wall_fz_bottom_, wall_fx_top_, wall_fx_bottom_};
   h["counts"] = {counts_.bed, counts_.wall, counts_.total};
   const std::string tmp = path + ".tmp";
@@ -388,6 +405,7 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
   walls_.half_gap = h["walls"][0]; walls_.velocity = h["walls"][1]; walls_.mass = h["walls"][2];
   gap_sum_ = h["gap"][0]; gap_time_ = h["gap"][1]; target_half_gap_ = h["gap"][2];
   gap_frozen_ = h["gap"][3].get<double>() != 0.0;
+  pressure_ema_ = h["gap"].size() > 4 ? h["gap"][4].get<double>() : spec_.flow.pressure;
   const auto& fc = h["forces"];
   ifx_ = fc[0]; ify_ = fc[1]; ifz_ = fc[2]; ity_ = fc[3];
   wall_fz_top_ = fc[4]; wall_fz_bottom_ = fc[5]; wall_fx_top_ = fc[6]; wall_fx_bottom_ = fc[7];

@@ -82,6 +82,7 @@ class ShearCell {
   double gap_time_ = 0;
   double target_half_gap_ = 0;
   bool gap_frozen_ = false;
+  double pressure_ema_ = 0;  // running-average wall pressure during the gap trim, Pa
   // Contact force and torque on the intruder at the last force evaluation.
   double ifx_ = 0, ify_ = 0, ifz_ = 0, ity_ = 0;
   double wall_fz_top_ = 0, wall_fz_bottom_ = 0, wall_fx_top_ = 0, wall_fx_bottom_ = 0;
