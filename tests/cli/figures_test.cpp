@@ -207,7 +207,10 @@ TEST(FiguresCommand, RendersEveryFigureAsPngAndPdf) {
     EXPECT_EQ(png, 1) << name;
     EXPECT_EQ(pdf, 1) << name;
   }
-  EXPECT_NE(r.out.find("9 written, 0 skipped, 0 failed"), std::string::npos) << r.out;
+  // The nine results-table figures are drawn; the microstructure figures
+  // (9-14) need per-case surface/field files this table lacks and are
+  // skipped (their rendering is tested in python/tests).
+  EXPECT_NE(r.out.find("9 written, 6 skipped, 0 failed"), std::string::npos) << r.out;
 }
 
 TEST(FiguresCommand, EmptyTableSkipsWithReasonsAndExitsZero) {
