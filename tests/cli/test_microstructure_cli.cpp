@@ -12,7 +12,10 @@
 #include <sstream>
 #include <string>
 
+#include "../common/cli_support.hpp"
+
 namespace fs = std::filesystem;
+using namespace granlift;
 
 namespace {
 
@@ -39,25 +42,9 @@ surface_bins = 96
 field_bin = 1.0
 )";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("granlift-test-micro-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-int run(const std::string& args) {
-  const std::string cmd = std::string(GRANLIFT_BINARY) + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+fs::path scratch(const std::string& name) { return test_support::scratch("micro-" + name); }
+int run(const std::string& args) { return test_support::run_granlift(args); }
+using test_support::slurp;
 
 }  // namespace
 

@@ -1,0 +1,37 @@
+#pragma once
+// Helpers for tests that run the real granlift binary (GRANLIFT_BINARY).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace granlift::test_support {
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A fresh, empty scratch directory unique to this test process.
+inline std::filesystem::path scratch(const std::string& name) {
+  namespace fs = std::filesystem;
+  fs::path d = fs::temp_directory_path() / ("granlift-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Runs `granlift ARGS` quietly; returns its exit code (-1 if it died).
+inline int run_granlift(const std::string& args) {
+  const std::string cmd = std::string(GRANLIFT_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace granlift::test_support
