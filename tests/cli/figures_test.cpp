@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,14 +29,8 @@ struct Result {
 
 // Runs a shell command, stdout+stderr captured.
 Result run(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto c = ::granlift::test_support::capture(cmd);
+  return {c.rc, c.out};
 }
 
 bool have_matplotlib() {
@@ -167,7 +163,7 @@ void full_study(const fs::path& dir) {
 const std::vector<std::string> kFigures = {"fig2", "fig3",   "fig4",   "fig5", "fig6",
                                            "fig7", "fig11c", "fig12a", "figA1"};
 
-std::string granlift() { return GRANLIFT_BINARY; }
+std::string granlift_bin() { return GRANLIFT_BINARY; }
 
 }  // namespace
 
@@ -176,7 +172,7 @@ TEST(FiguresCommand, RendersEveryFigureAsPngAndPdf) {
   TempDir tmp;
   full_study(tmp.path() / "study");
   const auto out = tmp.path() / "figs";
-  const auto r = run(granlift() + " figures " + q(tmp.path() / "study") + " --out " + q(out) +
+  const auto r = run(granlift_bin() + " figures " + q(tmp.path() / "study") + " --out " + q(out) +
                      " --format png,pdf");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const auto& name : kFigures) {
@@ -218,7 +214,7 @@ TEST(FiguresCommand, EmptyTableSkipsWithReasonsAndExitsZero) {
   TempDir tmp;
   Synth s(tmp.path());
   s.write();  // header only
-  const auto r = run(granlift() + " figures " + q(tmp.path()) + " --format png");
+  const auto r = run(granlift_bin() + " figures " + q(tmp.path()) + " --format png");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const auto& name : kFigures) {
     EXPECT_NE(r.out.find(name + ": skipped, "), std::string::npos) << name << "\n" << r.out;
@@ -229,21 +225,21 @@ TEST(FiguresCommand, EmptyTableSkipsWithReasonsAndExitsZero) {
 
 TEST(FiguresCommand, MissingResultsIsExit2) {
   TempDir tmp;
-  const auto r = run(granlift() + " figures " + q(tmp.path()));
+  const auto r = run(granlift_bin() + " figures " + q(tmp.path()));
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("results.csv"), std::string::npos) << r.out;
-  const auto r2 = run(granlift() + " figures " + q(tmp.path() / "nope"));
+  const auto r2 = run(granlift_bin() + " figures " + q(tmp.path() / "nope"));
   EXPECT_EQ(r2.rc, 2) << r2.out;
   EXPECT_NE(r2.out.find("not a directory"), std::string::npos) << r2.out;
 }
 
 TEST(FiguresCommand, BadFormatNamesTheFlag) {
   TempDir tmp;
-  const auto r = run(granlift() + " figures " + q(tmp.path()) + " --format png,gif");
+  const auto r = run(granlift_bin() + " figures " + q(tmp.path()) + " --format png,gif");
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("--format"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("gif"), std::string::npos) << r.out;
-  const auto r2 = run(granlift() + " figures");
+  const auto r2 = run(granlift_bin() + " figures");
   EXPECT_EQ(r2.rc, 2) << r2.out;
   EXPECT_NE(r2.out.find("DIR"), std::string::npos) << r2.out;
 }
@@ -252,7 +248,7 @@ TEST(FiguresCommand, MissingPythonScriptIsAClearError) {
   TempDir tmp;
   Synth s(tmp.path());
   s.write();
-  const auto r = run("GRANLIFT_PYTHON_DIR=" + q(tmp.path()) + " " + granlift() + " figures " +
+  const auto r = run("GRANLIFT_PYTHON_DIR=" + q(tmp.path()) + " " + granlift_bin() + " figures " +
                      q(tmp.path()));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("plotting script not found"), std::string::npos) << r.out;
@@ -268,7 +264,7 @@ TEST(FiguresCommand, PythonWithoutMatplotlibSaysWhatToInstall) {
     f << "#!/bin/sh\nexit 1\n";
   }
   fs::permissions(fake, fs::perms::owner_all);
-  const auto r = run("GRANLIFT_PYTHON=" + q(fake) + " " + granlift() + " figures " + q(tmp.path()));
+  const auto r = run("GRANLIFT_PYTHON=" + q(fake) + " " + granlift_bin() + " figures " + q(tmp.path()));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("apt-get install python3-matplotlib"), std::string::npos) << r.out;
 }

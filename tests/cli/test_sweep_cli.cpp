@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "../common/cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,14 +32,8 @@ struct SweepRun {
 };
 
 SweepRun sh(const std::string& cmd) {
-  SweepRun r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto c = ::granlift::test_support::capture(cmd);
+  return {c.rc, c.out};
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
