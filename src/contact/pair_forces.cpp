@@ -9,13 +9,73 @@
 
 namespace granlift::contact {
 
+
 namespace {
 
-inline void add_pair(double* bi, double* bj, const PairForce& f) {
-  bi[0] += f.fx; bi[1] += f.fy; bi[2] += f.fz;
-  bi[3] += f.tix; bi[4] += f.tiy; bi[5] += f.tiz;
-  bj[0] -= f.fx; bj[1] -= f.fy; bj[2] -= f.fz;
-  bj[3] += f.tjx; bj[4] += f.tjy; bj[5] += f.tjz;
+// Bulk pairs are computed in chunks: first the contact law for every pair of
+// the chunk into per-pair arrays (no cross-iteration dependences, so the
+// compiler vectorises the law), then a scalar pass that adds them to the
+// particles. The sums are taken in the same order as a plain pair loop.
+constexpr std::uint32_t kChunk = 128;
+
+struct ChunkForces {
+  alignas(64) double fx[kChunk], fy[kChunk], fz[kChunk];
+  alignas(64) double tix[kChunk], tiy[kChunk], tiz[kChunk];
+  alignas(64) double tjx[kChunk], tjy[kChunk], tjz[kChunk];
+};
+
+// All pairs share one coefficient set (one material: the usual case).
+void chunk_uniform(const Particles& p, const Box& box, neighbor::VerletList& list,
+                   const PairCoefficients& c, double dt, std::uint32_t k0, std::uint32_t m,
+                   ChunkForces& out) {
+  const std::uint32_t* own = list.owner.data() + k0;
+  const std::uint32_t* par = list.partner.data() + k0;
+  double* h = list.history.data() + 3 * static_cast<std::size_t>(k0);
+  const Box b = box;  // local copies: loop-invariant for the vectoriser
+  const PairCoefficients cc = c;
+#pragma GCC ivdep
+  for (std::uint32_t q = 0; q < m; ++q) {
+    PairState s;
+    fill_pair_state(p, b, own[q], par[q], s);
+    PairForce f;
+    // The history through a local: the stores back are then unconditional.
+    double xi[3] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+    hertz_mindlin(s, cc, dt, xi, f);  // f stays zero when not touching
+    h[3 * q] = xi[0]; h[3 * q + 1] = xi[1]; h[3 * q + 2] = xi[2];
+    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
+    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
+    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
+  }
+}
+
+// Several materials: the coefficients are looked up per pair.
+void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& list,
+                   const MaterialTable& materials, double dt, std::uint32_t k0,
+                   std::uint32_t m, ChunkForces& out) {
+  for (std::uint32_t q = 0; q < m; ++q) {
+    const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
+    const PairState s = pair_state(p, box, i, j);
+    PairForce f;
+    hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt, &list.history[3 * k], f);
+    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
+    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
+    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
+  }
+}
+
+// Pair forces of bulk pairs [k0, k1), accumulated into fx.. (stride 1) or a
+// thread buffer (stride 6); `scatter(i, j, q)` does the adding.
+template <class Scatter>
+void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
+                const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
+                ChunkForces& chunk, Scatter&& scatter) {
+  const bool uniform = materials.size() == 1;
+  for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
+    const std::uint32_t m = std::min(kChunk, k1 - c0);
+    if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
+    else chunk_general(p, box, list, materials, dt, c0, m, chunk);
+    for (std::uint32_t q = 0; q < m; ++q) scatter(list.owner[c0 + q], list.partner[c0 + q], q);
+  }
 }
 
 }  // namespace
@@ -27,21 +87,14 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   const int nthreads = threads_for(n);
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
-    PairForce f;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
-      for (std::uint32_t k = k0; k < k1; ++k) {
-        const std::uint32_t j = list.partner[k];
-        const PairState s = pair_state(p, box, i, j);
-        if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
-                           &list.history[3 * k], f))
-          continue;
-        p.fx[i] += f.fx; p.fy[i] += f.fy; p.fz[i] += f.fz;
-        p.tx[i] += f.tix; p.ty[i] += f.tiy; p.tz[i] += f.tiz;
-        p.fx[j] -= f.fx; p.fy[j] -= f.fy; p.fz[j] -= f.fz;
-        p.tx[j] += f.tjx; p.ty[j] += f.tjy; p.tz[j] += f.tjz;
-      }
-    }
+    ChunkForces chunk;
+    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk,
+               [&](std::uint32_t i, std::uint32_t j, std::uint32_t q) {
+                 p.fx[i] += chunk.fx[q]; p.fy[i] += chunk.fy[q]; p.fz[i] += chunk.fz[q];
+                 p.tx[i] += chunk.tix[q]; p.ty[i] += chunk.tiy[q]; p.tz[i] += chunk.tiz[q];
+                 p.fx[j] -= chunk.fx[q]; p.fy[j] -= chunk.fy[q]; p.fz[j] -= chunk.fz[q];
+                 p.tx[j] += chunk.tjx[q]; p.ty[j] += chunk.tjy[q]; p.tz[j] += chunk.tjz[q];
+               });
   } else {
     if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
 #pragma omp parallel num_threads(nthreads)
@@ -51,17 +104,17 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       auto& buf = buffers_[t];
       buf.assign(6 * n, 0.0);
       const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-      PairForce f;
-      for (std::size_t i = lo; i < hi; ++i) {
-        const std::uint32_t k0 = list.first[i], k1 = list.first[i + 1];
-        for (std::uint32_t k = k0; k < k1; ++k) {
-          const std::uint32_t j = list.partner[k];
-          const PairState s = pair_state(p, box, i, j);
-          if (hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt,
-                            &list.history[3 * k], f))
-            add_pair(&buf[6 * i], &buf[6 * j], f);
-        }
-      }
+      ChunkForces chunk;
+      double* b = buf.data();
+      bulk_pairs(p, box, list, materials, dt, list.first[lo], list.first[hi], chunk,
+                 [&](std::uint32_t i, std::uint32_t j, std::uint32_t q) {
+                   double* bi = b + 6 * static_cast<std::size_t>(i);
+                   double* bj = b + 6 * static_cast<std::size_t>(j);
+                   bi[0] += chunk.fx[q]; bi[1] += chunk.fy[q]; bi[2] += chunk.fz[q];
+                   bi[3] += chunk.tix[q]; bi[4] += chunk.tiy[q]; bi[5] += chunk.tiz[q];
+                   bj[0] -= chunk.fx[q]; bj[1] -= chunk.fy[q]; bj[2] -= chunk.fz[q];
+                   bj[3] += chunk.tjx[q]; bj[4] += chunk.tjy[q]; bj[5] += chunk.tjz[q];
+                 });
 #pragma omp barrier
       // Fixed-order reduction over thread buffers.
 #pragma omp for schedule(static)

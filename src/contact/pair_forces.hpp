@@ -17,8 +17,8 @@ namespace granlift::contact {
 
 // The contact law's input for the pair (i, j) of a particle set: one place
 // that turns SoA state into a PairState (minimum image included).
-inline PairState pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
-  PairState s;
+inline void fill_pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j,
+                            PairState& s) {
   s.dx = box.minimum_image(p.x[i] - p.x[j], 0);
   s.dy = box.minimum_image(p.y[i] - p.y[j], 1);
   s.dz = box.minimum_image(p.z[i] - p.z[j], 2);
@@ -30,6 +30,10 @@ inline PairState pair_state(const Particles& p, const Box& box, std::size_t i, s
   s.wix = p.wx[i]; s.wiy = p.wy[i]; s.wiz = p.wz[i];
   s.wjx = p.wx[j]; s.wjy = p.wy[j]; s.wjz = p.wz[j];
   s.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
+}
+inline PairState pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
+  PairState s;
+  fill_pair_state(p, box, i, j, s);
   return s;
 }
 

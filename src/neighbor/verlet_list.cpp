@@ -260,10 +260,13 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   partner.reserve(first[n]);
   for (auto& v : part_partner) partner.insert(partner.end(), v.begin(), v.end());
   history.assign(3 * partner.size(), 0.0);
+  owner.resize(partner.size());
 #pragma omp parallel for schedule(static) num_threads(nthreads)
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k)
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+      owner[k] = static_cast<std::uint32_t>(i);
       buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
+    }
 
   // 6. Intruder pairs, searched over a stencil wide enough for its radius.
   tracked_i.clear();

@@ -69,6 +69,7 @@ class VerletList {
   // Bulk half list (CSR): partners of i are partner[first[i] .. first[i+1]).
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> partner;
+  std::vector<std::uint32_t> owner;  // i of bulk pair k (first[] inverted): flat pair loops
   std::vector<double> history;  // 3 per bulk pair: xi seen from i
   // Pairs involving an intruder: (tracked_i[k], tracked_j[k]), i is the intruder.
   std::vector<std::uint32_t> tracked_i, tracked_j;

@@ -21,6 +21,7 @@ struct PackingOptions {
   bool intruder = true;         // a fixed sphere of diameter 3d in the middle
   bool walls = true;            // frozen bottom and top layers, moving in x
   double wall_speed = 0.5;      // m/s, top +, bottom -
+  bool two_materials = true;    // a second, harder material for the intruder and every 5th sphere
   std::uint32_t seed = 7;
 };
 
@@ -30,7 +31,8 @@ inline void make_packing(integrate::Simulation& sim, const PackingOptions& o) {
   contact::Material bed{o.youngs_modulus, 0.4, 0.8, 0.5};
   contact::Material hard{1e8, 0.3, 0.7, 0.4};  // a second material, to test mixing
   const auto mb = sim.materials.add(bed);
-  const auto mh = sim.materials.add(hard);
+  // One material takes the contact driver's uniform-coefficient path, two its general one.
+  const auto mh = o.two_materials ? sim.materials.add(hard) : mb;
   const double a = o.spacing * o.d;
   sim.box.lo = {0.0, 0.0, 0.0};
   sim.box.hi = {o.nx * a, o.ny * a, o.nz * a};

@@ -53,10 +53,13 @@ void compare_with_reference(integrate::Simulation& sim, int steps, double* worst
 }  // namespace
 
 TEST(FastPath, EqualsReferenceOnDensePackingAcrossRebuilds) {
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2})
+  for (bool two_materials : {true, false}) {
+    SCOPED_TRACE(testing::Message() << threads << " threads, two materials " << two_materials);
     omp_set_num_threads(threads);
     integrate::Simulation sim;
     test_support::PackingOptions o;  // 14 x 14 x 12 lattice: ~2,300 spheres
+    o.two_materials = two_materials;
     test_support::make_packing(sim, o);
     ASSERT_GE(sim.particles.size(), 2000u);
     sim.dt = 2e-6;
@@ -75,8 +78,11 @@ TEST(FastPath, EqualsReferenceOnDensePackingAcrossRebuilds) {
 
 TEST(FastPath, EqualsReferenceUnderShearWithAffineRebuildCriterion) {
   // Affine-corrected displacements must not let a contact be missed.
+  for (bool two_materials : {true, false}) {
+  SCOPED_TRACE(testing::Message() << "two materials " << two_materials);
   integrate::Simulation sim;
   test_support::PackingOptions o;
+  o.two_materials = two_materials;
   o.nx = o.ny = 10; o.nz = 14;
   o.speed = 0.05;
   o.wall_speed = 1.0;
@@ -96,6 +102,7 @@ TEST(FastPath, EqualsReferenceUnderShearWithAffineRebuildCriterion) {
   EXPECT_GE(sim.neighbors.builds(), 3u);
   EXPECT_LT(wf, 1e-12);
   EXPECT_LT(wt, 1e-12);
+  }
 }
 
 TEST(Periodic, ContactAcrossBoundaryEqualsInteriorContact) {
