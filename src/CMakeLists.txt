@@ -22,6 +22,17 @@ granlift_part(core)
 granlift_part(stats)
 granlift_part(theory)
 granlift_part(contact DEPS granlift_core granlift_neighbor)
+# The vectorised contact law reads particle data by index. GCC 12 tunes
+# unknown AMD CPUs (Zen 4/5) as znver3 and then uses AVX-512 gather
+# instructions, which measured slower here than element loads (docs/performance.md).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts"
+                        GRANLIFT_CXX_NO_GATHER)
+option(GRANLIFT_NO_GATHER "Build the contact kernel without gather instructions" ON)
+if(GRANLIFT_NATIVE AND GRANLIFT_NO_GATHER AND GRANLIFT_CXX_NO_GATHER)
+  set_source_files_properties(contact/pair_forces.cpp PROPERTIES COMPILE_OPTIONS
+    "-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts")
+endif()
 granlift_part(neighbor DEPS granlift_core)
 granlift_part(integrate DEPS granlift_core granlift_contact granlift_neighbor)
 granlift_part(control DEPS granlift_core)

@@ -63,18 +63,41 @@ void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& lis
   }
 }
 
-// Pair forces of bulk pairs [k0, k1), accumulated into fx.. (stride 1) or a
-// thread buffer (stride 6); `scatter(i, j, q)` does the adding.
-template <class Scatter>
+// Where pair forces are added: six arrays (f, t), element i at a[c][i * stride].
+struct Sink {
+  double* a[6];
+  std::size_t stride;
+  double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * stride]; }
+};
+
+// Pair forces of bulk pairs [k0, k1), added to `sink`. Consecutive pairs
+// share their first particle (the list is sorted by it), whose sums are kept
+// in registers meanwhile; every sum is still taken in pair order.
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkForces& chunk, Scatter&& scatter) {
+                ChunkForces& chunk, const Sink& sink) {
   const bool uniform = materials.size() == 1;
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
-    for (std::uint32_t q = 0; q < m; ++q) scatter(list.owner[c0 + q], list.partner[c0 + q], q);
+    const std::uint32_t* own = list.owner.data() + c0;
+    const std::uint32_t* par = list.partner.data() + c0;
+    std::uint32_t q = 0;
+    while (q < m) {
+      const std::uint32_t i = own[q];
+      double fx = sink.at(0, i), fy = sink.at(1, i), fz = sink.at(2, i);
+      double tx = sink.at(3, i), ty = sink.at(4, i), tz = sink.at(5, i);
+      for (; q < m && own[q] == i; ++q) {
+        const std::uint32_t j = par[q];  // j > i: never the particle held in registers
+        fx += chunk.fx[q]; fy += chunk.fy[q]; fz += chunk.fz[q];
+        tx += chunk.tix[q]; ty += chunk.tiy[q]; tz += chunk.tiz[q];
+        sink.at(0, j) -= chunk.fx[q]; sink.at(1, j) -= chunk.fy[q]; sink.at(2, j) -= chunk.fz[q];
+        sink.at(3, j) += chunk.tjx[q]; sink.at(4, j) += chunk.tjy[q]; sink.at(5, j) += chunk.tjz[q];
+      }
+      sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
+      sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
+    }
   }
 }
 
@@ -88,13 +111,8 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
     ChunkForces chunk;
-    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk,
-               [&](std::uint32_t i, std::uint32_t j, std::uint32_t q) {
-                 p.fx[i] += chunk.fx[q]; p.fy[i] += chunk.fy[q]; p.fz[i] += chunk.fz[q];
-                 p.tx[i] += chunk.tix[q]; p.ty[i] += chunk.tiy[q]; p.tz[i] += chunk.tiz[q];
-                 p.fx[j] -= chunk.fx[q]; p.fy[j] -= chunk.fy[q]; p.fz[j] -= chunk.fz[q];
-                 p.tx[j] += chunk.tjx[q]; p.ty[j] += chunk.tjy[q]; p.tz[j] += chunk.tjz[q];
-               });
+    const Sink sink{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}, 1};
+    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk, sink);
   } else {
     if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
 #pragma omp parallel num_threads(nthreads)
@@ -104,17 +122,10 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       auto& buf = buffers_[t];
       buf.assign(6 * n, 0.0);
       const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-      ChunkForces chunk;
+        ChunkForces chunk;
       double* b = buf.data();
-      bulk_pairs(p, box, list, materials, dt, list.first[lo], list.first[hi], chunk,
-                 [&](std::uint32_t i, std::uint32_t j, std::uint32_t q) {
-                   double* bi = b + 6 * static_cast<std::size_t>(i);
-                   double* bj = b + 6 * static_cast<std::size_t>(j);
-                   bi[0] += chunk.fx[q]; bi[1] += chunk.fy[q]; bi[2] += chunk.fz[q];
-                   bi[3] += chunk.tix[q]; bi[4] += chunk.tiy[q]; bi[5] += chunk.tiz[q];
-                   bj[0] -= chunk.fx[q]; bj[1] -= chunk.fy[q]; bj[2] -= chunk.fz[q];
-                   bj[3] += chunk.tjx[q]; bj[4] += chunk.tjy[q]; bj[5] += chunk.tjz[q];
-                 });
+      const Sink sink{{b, b + 1, b + 2, b + 3, b + 4, b + 5}, 6};
+      bulk_pairs(p, box, list, materials, dt, list.first[lo], list.first[hi], chunk, sink);
 #pragma omp barrier
       // Fixed-order reduction over thread buffers.
 #pragma omp for schedule(static)
