@@ -31,7 +31,7 @@ FlowField::FlowField(const FlowFieldSettings& s) : s_(s) {
   nz_ = 2 * std::max(1, static_cast<int>(std::ceil(s.half_height / s.bin)));
   dz_ = s.bin;
   const std::size_t n = static_cast<std::size_t>(nx_) * nz_;
-  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_}) v->assign(n, 0.0);
+  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_}) v->assign(n, 0.0);
   // Unit-sphere lattice: cell centres of an 8^3 grid on [-1, 1]^3 inside
   // the sphere (256 points, each 1/M of the volume; symmetric about the
   // centre, no layer on the centre planes).
@@ -86,7 +86,8 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
     const double r = p.radius[a];
     const double V = 4.0 / 3.0 * kPi * r * r * r;
     const double m = p.mass[a];
-    const double u = p.vx[a] - vix, w = p.vz[a] - viz;
+    const double u = p.vx[a] - vix, w = p.vz[a] - viz, v = p.vy[a];
+    const double vv = u * u + v * v + w * w;
     const double W = w_scratch_[a];
     const double rx = box.minimum_image(p.x[a] - xi, 0);
     const double ry = box.minimum_image(p.y[a] - yi, 1);
@@ -103,6 +104,8 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
       mass_[b] += q * m;
       mu_[b] += q * m * u;
       mw_[b] += q * m * w;
+      mv_[b] += q * m * v;
+      mvv_[b] += q * m * vv;
       virial_[b] += q * W;
       touched[b] = 1;
     }
@@ -127,6 +130,11 @@ std::vector<FieldBin> FlowField::bins() const {
       }
       o.packing_fraction = vol_[b] / (Vb * S);
       o.pressure = -virial_[b] / (3.0 * Vb * S);
+      if (mass_[b] > 0) {
+        // sum m |v - <v>|^2 = sum m |v|^2 - |sum m v|^2 / sum m
+        const double mean2 = (mu_[b] * mu_[b] + mv_[b] * mv_[b] + mw_[b] * mw_[b]) / mass_[b];
+        o.pressure_kinetic = std::max(0.0, mvv_[b] - mean2) / (3.0 * Vb * S);
+      }
       o.samples = static_cast<std::uint64_t>(seen_[b]);
     }
   return out;
@@ -195,16 +203,18 @@ void FlowField::write_csv(const std::string& path) const {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + tmp);
-  std::fprintf(f, "x,z,u,w,packing_fraction,pressure,samples\n");
+  std::fprintf(f, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic\n");
   std::fprintf(f,
-               "# m,m,m/s,m/s,-,Pa,- | x and z relative to the intruder centre; u, w "
+               "# m,m,m/s,m/s,-,Pa,-,Pa | x and z relative to the intruder centre; u, w "
                "mass-weighted relative to the intruder; slab |y - y_i| <= %.6g m; bins %.6g x "
                "%.6g m; %llu samples; packing fraction from sphere-bin intersection volumes; "
-               "pressure = -tr(sigma)/3 of the contact virial stress\n",
+               "pressure = -tr(sigma)/3 of the contact virial stress; pressure_kinetic = "
+               "(1/3V) sum m |v - <v>|^2 about the bin's mean velocity\n",
                s_.slab_half_width, dx_, dz_, static_cast<unsigned long long>(samples_));
   for (const auto& b : bins())
-    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu\n", b.x, b.z, b.u, b.w, b.packing_fraction,
-                 b.pressure, static_cast<unsigned long long>(b.samples));
+    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g\n", b.x, b.z, b.u, b.w,
+                 b.packing_fraction, b.pressure, static_cast<unsigned long long>(b.samples),
+                 b.pressure_kinetic);
   const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
   if (!ok) throw std::runtime_error("cannot write " + tmp);
   std::filesystem::rename(tmp, path);
@@ -223,18 +233,18 @@ void FlowField::write_pathlines(const std::string& path, const std::vector<PathP
 }
 
 std::string FlowField::serialize() const {
-  std::string s("FLOWFLD1");
+  std::string s("FLOWFLD2");
   s.append(reinterpret_cast<const char*>(&nx_), sizeof nx_);
   s.append(reinterpret_cast<const char*>(&nz_), sizeof nz_);
   s.append(reinterpret_cast<const char*>(&samples_), sizeof samples_);
-  for (const auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_})
+  for (const auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_})
     s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
   return s;
 }
 
 void FlowField::deserialize(const std::string& bytes) {
-  const std::size_t need = 8 + 2 * sizeof(int) + sizeof samples_ + 6 * vol_.size() * sizeof(double);
-  if (bytes.size() != need || bytes.compare(0, 8, "FLOWFLD1") != 0)
+  const std::size_t need = 8 + 2 * sizeof(int) + sizeof samples_ + 8 * vol_.size() * sizeof(double);
+  if (bytes.size() != need || bytes.compare(0, 8, "FLOWFLD2") != 0)
     throw std::runtime_error("flow field state: wrong size or magic");
   std::size_t at = 8;
   int nx = 0, nz = 0;
@@ -242,7 +252,7 @@ void FlowField::deserialize(const std::string& bytes) {
   std::memcpy(&nz, bytes.data() + at, sizeof nz); at += sizeof nz;
   if (nx != nx_ || nz != nz_) throw std::runtime_error("flow field state: different grid");
   std::memcpy(&samples_, bytes.data() + at, sizeof samples_); at += sizeof samples_;
-  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_}) {
+  for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_}) {
     std::memcpy(v->data(), bytes.data() + at, v->size() * sizeof(double));
     at += v->size() * sizeof(double);
   }

@@ -19,8 +19,10 @@
 // sum_c r_pc (x) f_c (r_pc from the centre of particle p to the contact
 // point, f_c the contact force on p; Love-Weber / per-particle virial);
 // only the trace is needed, and r_pc . f_c = -c_p F_n with c_p = r_p -
-// delta/2 and F_n the signed normal force. The kinetic part, -rho <v'v'>,
-// is left out: in this dense flow it is a few per cent of P (I ~ 0.04).
+// delta/2 and F_n the signed normal force. The kinetic (streaming) part
+// P_kin = (1/3V) sum m |v - <v>|^2, with <v> the bin's time-mean velocity,
+// is written as its own column: in this dense flow (I ~ 0.04) it is of
+// order rho phi (gamma0 d)^2 ~ 1 Pa, a fraction of a per cent of P.
 // The pair forces are recomputed from the neighbour list with the engine's
 // contact law (contact::hertz_mindlin) on a copy of the stored history and
 // dt = 0, i.e. the force of the current positions, velocities and
@@ -49,6 +51,7 @@ struct FieldBin {
   double u = 0, w = 0;         // mass-weighted mean velocity relative to the intruder, m/s
   double packing_fraction = 0;
   double pressure = 0;         // Pa, contact virial, compressive positive
+  double pressure_kinetic = 0; // Pa, velocity fluctuations about the bin's mean velocity
   std::uint64_t samples = 0;   // samples in which the bin held bed material
 };
 
@@ -97,9 +100,9 @@ class FlowField {
   int nx_ = 0, nz_ = 0;
   double dx_ = 0, dz_ = 0;
   std::uint64_t samples_ = 0;
-  // Per bin: volume, mass, x/z momentum (m^3, kg, kg m/s), trace virial
-  // sum r.f (N m), samples with material.
-  std::vector<double> vol_, mass_, mu_, mw_, virial_, seen_;
+  // Per bin: volume, mass, x/z/y momentum (m^3, kg, kg m/s), trace virial
+  // sum r.f (N m), samples with material, sum m |v|^2 (J x 2).
+  std::vector<double> vol_, mass_, mu_, mw_, virial_, seen_, mv_, mvv_;
   // Scratch, not state: the unit-sphere lattice and per-particle virials.
   std::vector<std::array<double, 3>> lattice_;
   std::vector<double> w_scratch_;

@@ -102,6 +102,35 @@ TEST(FlowField, MassWeightedVelocityRelativeToIntruder) {
     }
 }
 
+TEST(FlowField, KineticPressureFromFluctuationsAboutTheBinMean) {
+  World w(0.1, 0.1);
+  w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0}, {0.0, 0, 0.01});
+  w.p.add(Kind::Bed, 0, 0.2 * d, 2500, {0.02, 0, 0.02}, {0.3, 0, 0.05});
+  w.p.add(Kind::Bed, 0, 0.2 * d, 5000, {0.02, 0, 0.02}, {0.6, 0, 0.05});
+  w.list.build(w.p, w.box, 0);
+  gm::FlowField f(settings(0.1, 0.03));
+  f.sample(w.p, w.box, w.list, w.mats, w.intruder());
+  // Mean u = 0.5: sum m (u - <u>)^2 = m 0.2^2 + 2m 0.1^2 = 0.06 m; w has no spread.
+  const double m = w.p.mass[1];
+  const double Vb = f.bin_dx() * f.bin_dz() * d;
+  double sum = 0;
+  for (const auto& b : f.bins()) sum += 3.0 * b.pressure_kinetic * Vb;
+  EXPECT_NEAR(sum, 0.06 * m, 1e-9 * m);
+  // One sphere moving steadily has none; its speed changing between samples does.
+  World v(0.1, 0.1);
+  v.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0});
+  v.p.add(Kind::Bed, 0, 0.2 * d, 2500, {0.02, 0, 0.02}, {0.3, 0.1, 0.05});
+  v.list.build(v.p, v.box, 0);
+  gm::FlowField g(settings(0.1, 0.03));
+  g.sample(v.p, v.box, v.list, v.mats, v.intruder());
+  for (const auto& b : g.bins()) EXPECT_NEAR(b.pressure_kinetic, 0.0, 1e-9);
+  v.p.vx[1] = 0.5;
+  g.sample(v.p, v.box, v.list, v.mats, v.intruder());
+  sum = 0;
+  for (const auto& b : g.bins()) sum += 3.0 * b.pressure_kinetic * Vb * 2;  // two samples
+  EXPECT_NEAR(sum, v.p.mass[1] * (0.1 * 0.1 + 0.1 * 0.1), 1e-9 * v.p.mass[1]);
+}
+
 TEST(FlowField, VirialPressureOfOneHertzContact) {
   World w(0.1, 0.1);
   w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0.04});
@@ -168,7 +197,7 @@ TEST(FlowField, SerializeRoundTripAndCsv) {
   std::string h, u;
   std::getline(in, h);
   std::getline(in, u);
-  EXPECT_EQ(h, "x,z,u,w,packing_fraction,pressure,samples");
+  EXPECT_EQ(h, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic");
   EXPECT_EQ(u.substr(0, 12), "# m,m,m/s,m/");
   std::filesystem::remove(path);
 }
