@@ -316,6 +316,30 @@ class Discretisation {
     double scale = 0;  // rho * dual volume
   };
 
+  // Inertia of the momentum row for component c (0 r, 1 th, 2 ph) with
+  // a = c+1, b = c+2 (cyclic): (omega x u)_c = omega_a u_b - omega_b u_a.
+  // The four factors are face averages of edge vorticities and face
+  // velocities (u'). The linear part rho V (omega_inf x u' + omega' x u_inf)
+  // goes into R.lin with omega_inf = gamma e_y = gamma (cos th, -sin th, 0)
+  // and u_inf at the face; the rest, rho V omega' x u', is kept as the four
+  // factors for the defect correction.
+  void set_inertia(Row& R, int c, double V, double th, const std::array<double, 3>& u_inf, Lin w_a, Lin u_b,
+                   Lin w_b, Lin u_a) const {
+    const int a = (c + 1) % 3, b = (c + 2) % 3;
+    const std::array<double, 3> w_inf{P_.shear_rate * std::cos(th), -P_.shear_rate * std::sin(th), 0.0};
+    R.scale = P_.density * V;
+    if (P_.density > 0) {
+      R.lin.axpy(R.scale * w_inf[a], u_b);
+      R.lin.axpy(R.scale * u_inf[b], w_a);
+      R.lin.axpy(-R.scale * w_inf[b], u_a);
+      R.lin.axpy(-R.scale * u_inf[a], w_b);
+    }
+    R.wa = std::move(w_a);
+    R.ua = std::move(u_b);
+    R.wb = std::move(w_b);
+    R.ub = std::move(u_a);
+  }
+
   Row row_ur(int i, int j, int k) const {
     const Grid& g = g_;
     Row R;
@@ -351,18 +375,8 @@ class Discretisation {
       wph.axpy(0.5, EP(i, j, k));
       wph.axpy(0.5, EP(i, j + 1, k));
     }
-    R.scale = P_.density * V;
-    if (P_.density > 0) {
-      const auto u = uinf(r, g.tc[j], g.pc[k]);
-      // (omega_inf x u')_r = -gamma sin th u'_ph; (omega' x u_inf)_r.
-      R.lin.axpy(R.scale * (-P_.shear_rate * std::sin(g.tc[j])), upavg);
-      R.lin.axpy(R.scale * u[2], wth);
-      R.lin.axpy(-R.scale * u[1], wph);
-    }
-    R.wa = std::move(wth);
-    R.ua = std::move(upavg);
-    R.wb = std::move(wph);
-    R.ub = std::move(utavg);
+    set_inertia(R, 0, V, g.tc[j], uinf(r, g.tc[j], g.pc[k]), std::move(wth), std::move(upavg), std::move(wph),
+                std::move(utavg));
     return R;
   }
 
@@ -395,18 +409,8 @@ class Discretisation {
     Lin wr;
     wr.axpy(0.5, ER(i, j, k));
     wr.axpy(0.5, ER(i, j, k + 1));
-    R.scale = P_.density * V;
-    if (P_.density > 0) {
-      const auto u = uinf(rc, g.tn[j], g.pc[k]);
-      // (omega_inf x u')_th = -gamma cos th u'_ph; (omega' x u_inf)_th.
-      R.lin.axpy(R.scale * (-P_.shear_rate * std::cos(g.tn[j])), upavg);
-      R.lin.axpy(R.scale * u[0], wph);
-      R.lin.axpy(-R.scale * u[2], wr);
-    }
-    R.wa = std::move(wph);
-    R.ua = std::move(uravg);
-    R.wb = std::move(wr);
-    R.ub = std::move(upavg);
+    set_inertia(R, 1, V, g.tn[j], uinf(rc, g.tn[j], g.pc[k]), std::move(wph), std::move(uravg), std::move(wr),
+                std::move(upavg));
     return R;
   }
 
@@ -438,19 +442,8 @@ class Discretisation {
     Lin wth;
     wth.axpy(0.5, ET(i, j, k));
     wth.axpy(0.5, ET(i + 1, j, k));
-    R.scale = P_.density * V;
-    if (P_.density > 0) {
-      const auto u = uinf(rc, g.tc[j], g.pn[k]);
-      // (omega_inf x u')_ph = gamma (cos th u'_th + sin th u'_r).
-      R.lin.axpy(R.scale * P_.shear_rate * std::cos(g.tc[j]), utavg);
-      R.lin.axpy(R.scale * P_.shear_rate * std::sin(g.tc[j]), uravg);
-      R.lin.axpy(R.scale * u[1], wr);
-      R.lin.axpy(-R.scale * u[0], wth);
-    }
-    R.wa = std::move(wr);
-    R.ua = std::move(utavg);
-    R.wb = std::move(wth);
-    R.ub = std::move(uravg);
+    set_inertia(R, 2, V, g.tc[j], uinf(rc, g.tc[j], g.pn[k]), std::move(wr), std::move(utavg), std::move(wth),
+                std::move(uravg));
     return R;
   }
 
