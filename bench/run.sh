@@ -7,8 +7,8 @@
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
 # that exact state for LIGGGHTS (bench/out/R<R>/liggghts/{data.lmp,in.shear}:
 # same particles, sizes, Hertz/history contact model and material, time step,
-# skin, controller) and times `--repeats` x `--steps` steps at 1 and 2
-# threads; LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
+# skin, controller) and times `--repeats` x `--steps` steps at 1 and then 2
+# threads (one warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
 # and one JSON object per measurement (bench/out/results.jsonl).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,21 +27,24 @@ command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
 [ -x /usr/bin/time ] || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo; DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq time; }
 [ -x build/granlift ] || bash scripts/setup.sh
 out=bench/out; mkdir -p "$out"; : > "$out/results.jsonl"
-export OMP_WAIT_POLICY=passive OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# libgomp's default wait policy (spin, then sleep), as a user gets it; on a
+# machine shared with other jobs export OMP_WAIT_POLICY=passive first.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 peak_kb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$1"; }
 for R in $cases; do
   dir="$out/R$R"; mkdir -p "$dir"
-  for t in 1 2; do
-    extra=""; [ "$t" = 1 ] && extra="--liggghts-dir $dir/liggghts"
-    OMP_NUM_THREADS=$t /usr/bin/time -v -o "$dir/time-granlift-$t.txt" ./build/granlift bench \
-      examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup" --steps "$steps" \
-      --repeats "$repeats" $extra > "$dir/granlift-$t.json"
-    python3 - "$dir/granlift-$t.json" "$(peak_kb "$dir/time-granlift-$t.txt")" "$R" >> "$out/results.jsonl" <<'PY'
+  # One warm-up, then 1 and 2 threads one after the other on the same state.
+  OMP_NUM_THREADS=2 /usr/bin/time -v -o "$dir/time-granlift.txt" ./build/granlift bench \
+    examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup" --steps "$steps" \
+    --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" > "$dir/granlift.jsonl"
+  python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" >> "$out/results.jsonl" <<'PY'
 import json, sys
-j = json.load(open(sys.argv[1])); j["peak_memory_kb"] = int(sys.argv[2]); j["size_ratio"] = float(sys.argv[3])
-print(json.dumps(j))
+for line in open(sys.argv[1]):
+    j = json.loads(line)
+    j["peak_memory_kb"] = int(sys.argv[2])  # the whole process (both thread counts)
+    j["size_ratio"] = float(sys.argv[3])
+    print(json.dumps(j))
 PY
-  done
   for np in 1 2; do
     (cd "$dir/liggghts" && /usr/bin/time -v -o "../time-liggghts-$np.txt" \
        mpirun --oversubscribe -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)

@@ -100,15 +100,21 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     std::vector<std::string> sets;
     long warmup = 2000, steps = 2000;
     int repeats = 3;
+    std::vector<int> threads;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand(
       "bench", "Time the steady sheared cell of a case; optionally write the same state for LIGGGHTS");
   cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
   cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
-  cmd->add_option("--warmup", o->warmup, "pressure-controlled steps before timing")->check(CLI::PositiveNumber);
-  cmd->add_option("--steps", o->steps, "timed steps per repeat")->check(CLI::PositiveNumber);
-  cmd->add_option("--repeats", o->repeats, "timed repeats (median reported)")->check(CLI::PositiveNumber);
+  cmd->add_option("--warmup", o->warmup, "pressure-controlled steps before timing")->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--steps", o->steps, "timed steps per repeat")->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--repeats", o->repeats, "timed repeats (median reported)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--threads", o->threads,
+                  "thread counts to time one after the other after a single warm-up (default: "
+                  "OMP_NUM_THREADS / all cores); one JSON line each")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--liggghts-dir", o->liggghts_dir,
                   "write data.lmp and in.shear for LIGGGHTS (same state, same settings) here");
   cmd->callback([o, &ctx]() {
@@ -118,7 +124,9 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       // Phase 1 for the warm-up, walls settle at once, then fixed volume.
       c.run.pressure_time = o->warmup * c.run.time_step;
       c.run.settle_time = 20 * c.run.time_step;
-      c.run.measure_time = (o->steps * o->repeats + 40) * c.run.time_step;
+      c.run.measure_time =
+          (o->steps * o->repeats * std::max<std::size_t>(1, o->threads.size()) + 40) * c.run.time_step;
+      c.run.sample_interval = std::min(c.run.sample_interval, c.run.measure_time);  // not sampled here
       io::validate_case(c);
     } catch (const io::CaseError& e) {
       std::cerr << "granlift bench: " << e.what() << "\n";
@@ -130,39 +138,44 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     sim.setup();
     for (long k = 0; k < o->warmup + 40; ++k) cell.step();
     if (!o->liggghts_dir.empty()) write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats);
-    std::vector<double> rates, cpu_rates;
-    const std::size_t builds0 = sim.neighbors.builds();
-    for (int r = 0; r < o->repeats; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::clock_t c0 = std::clock();
-      for (long k = 0; k < o->steps; ++k) cell.step();
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // Process CPU time (all threads): robust to other jobs on the machine.
-      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-      rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / el);
-      cpu_rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / cpu);
+    std::vector<int> counts = o->threads;
+    if (counts.empty()) counts.push_back(omp_get_max_threads());
+    for (int threads : counts) {
+      omp_set_num_threads(threads);
+      std::vector<double> rates, cpu_rates;
+      const std::size_t builds0 = sim.neighbors.builds();
+      for (int r = 0; r < o->repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        for (long k = 0; k < o->steps; ++k) cell.step();
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // Process CPU time (all threads): robust to other jobs on the machine.
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / el);
+        cpu_rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / cpu);
+      }
+      std::vector<double> sorted = rates;
+      std::sort(sorted.begin(), sorted.end());
+      nlohmann::json j = {{"code", "granlift"},
+                          {"version", GRANLIFT_VERSION},
+                          {"particles", sim.particles.size()},
+                          {"steps", o->steps},
+                          {"repeats", o->repeats},
+                          {"threads", threads},
+                          {"particle_steps_per_second", sorted[sorted.size() / 2]},
+                          {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
+                          {"rates", rates},
+                          {"particle_steps_per_cpu_second", [&] {
+                             auto v = cpu_rates;
+                             std::sort(v.begin(), v.end());
+                             return v[v.size() / 2];
+                           }()},
+                          {"neighbor_builds", sim.neighbors.builds() - builds0},
+                          {"pairs", sim.neighbors.pair_count()},
+                          {"skin", sim.neighbors.settings().skin},
+                          {"time_step", sim.dt}};
+      std::cout << j.dump() << std::endl;
     }
-    std::vector<double> sorted = rates;
-    std::sort(sorted.begin(), sorted.end());
-    nlohmann::json j = {{"code", "granlift"},
-                        {"version", GRANLIFT_VERSION},
-                        {"particles", sim.particles.size()},
-                        {"steps", o->steps},
-                        {"repeats", o->repeats},
-                        {"threads", omp_get_max_threads()},
-                        {"particle_steps_per_second", sorted[sorted.size() / 2]},
-                        {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
-                        {"rates", rates},
-                        {"particle_steps_per_cpu_second", [&] {
-                           auto v = cpu_rates;
-                           std::sort(v.begin(), v.end());
-                           return v[v.size() / 2];
-                         }()},
-                        {"neighbor_builds", sim.neighbors.builds() - builds0},
-                        {"pairs", sim.neighbors.pair_count()},
-                        {"skin", sim.neighbors.settings().skin},
-                        {"time_step", sim.dt}};
-    std::cout << j.dump() << "\n";
     ctx.exit_code = 0;
   });
 }

@@ -140,3 +140,33 @@ TEST(CollideCli, PrintsJsonAndRejectsBadFlags) {
                 "--restitution 1.2 --friction 0.5 --speed 0.1"), 2);
   EXPECT_EQ(run("collide --d1 0.005 --density 2500"), 2);
 }
+
+TEST(BenchCli, OneWarmUpThenOneJsonLinePerThreadCountAndTheLiggghtsState) {
+  const auto d = scratch("bench");
+  std::ofstream(d / "case.toml") << kTinyCase;
+  const auto r = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
+                                       (d / "case.toml").string() +
+                                       " --warmup 30 --steps 10 --repeats 1 --threads 1,2"
+                                       " --liggghts-dir " + (d / "lig").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> js;
+  for (std::string l; std::getline(lines, l);)
+    if (!l.empty() && l[0] == '{') js.push_back(nlohmann::json::parse(l));
+  ASSERT_EQ(js.size(), 2u) << r.out;
+  EXPECT_EQ(js[0]["threads"], 1);
+  EXPECT_EQ(js[1]["threads"], 2);
+  for (const auto& j : js) {
+    EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
+    EXPECT_EQ(j["particles"], js[0]["particles"]);
+  }
+  // The LIGGGHTS input holds the same particles.
+  const std::string data = slurp(d / "lig" / "data.lmp");
+  EXPECT_NE(data.find(std::to_string(js[0]["particles"].get<long>()) + " atoms"), std::string::npos);
+  EXPECT_NE(slurp(d / "lig" / "in.shear").find("hertz tangential history"), std::string::npos);
+  // A thread count of 0 is refused with the option named.
+  const auto bad = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
+                                         (d / "case.toml").string() + " --threads 0");
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_NE(bad.out.find("--threads"), std::string::npos) << bad.out;
+}
