@@ -70,12 +70,14 @@ struct Sink {
   double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * stride]; }
 };
 
-// Pair forces of bulk pairs [k0, k1), added to `sink`. Consecutive pairs
-// share their first particle (the list is sorted by it), whose sums are kept
-// in registers meanwhile; every sum is still taken in pair order.
+// Pair forces of bulk pairs [k0, k1), added to `sink`, except that partners
+// j >= `hi` go to `far` (element j - hi): a thread owns the particles below
+// hi. Consecutive pairs share their first particle (the list is sorted by
+// it), whose sums are kept in registers meanwhile; every sum is still taken
+// in pair order.
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkForces& chunk, const Sink& sink) {
+                ChunkForces& chunk, const Sink& sink, std::uint32_t hi, const Sink& far) {
   const bool uniform = materials.size() == 1;
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
@@ -92,8 +94,10 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
         const std::uint32_t j = par[q];  // j > i: never the particle held in registers
         fx += chunk.fx[q]; fy += chunk.fy[q]; fz += chunk.fz[q];
         tx += chunk.tix[q]; ty += chunk.tiy[q]; tz += chunk.tiz[q];
-        sink.at(0, j) -= chunk.fx[q]; sink.at(1, j) -= chunk.fy[q]; sink.at(2, j) -= chunk.fz[q];
-        sink.at(3, j) += chunk.tjx[q]; sink.at(4, j) += chunk.tjy[q]; sink.at(5, j) += chunk.tjz[q];
+        const Sink& to = j < hi ? sink : far;
+        const std::uint32_t jj = j < hi ? j : j - hi;
+        to.at(0, jj) -= chunk.fx[q]; to.at(1, jj) -= chunk.fy[q]; to.at(2, jj) -= chunk.fz[q];
+        to.at(3, jj) += chunk.tjx[q]; to.at(4, jj) += chunk.tjy[q]; to.at(5, jj) += chunk.tjz[q];
       }
       sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
       sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
@@ -108,33 +112,46 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
                             std::vector<IntruderContact>* contacts) {
   const std::size_t n = p.size();
   const int nthreads = threads_for(n);
+  const Sink own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}, 1};
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
     ChunkForces chunk;
-    const Sink sink{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}, 1};
-    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk, sink);
+    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk, own,
+               static_cast<std::uint32_t>(n), own);
   } else {
+    // Thread t owns particles [lo, hi) and adds to them directly. Partners
+    // are always later (j > i), so only partners beyond hi belong to later
+    // threads: those go to a thread buffer over the band [hi, max j], which
+    // the spatial sort keeps to about one layer of cells. The buffers are
+    // then added in thread order: bitwise reproducible for a thread count.
     if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
+    band_.assign(nthreads, 0);
 #pragma omp parallel num_threads(nthreads)
     {
       const int t = omp_get_thread_num();
       const int T = omp_get_num_threads();
+      const auto lo = static_cast<std::uint32_t>(n * t / T), hi = static_cast<std::uint32_t>(n * (t + 1) / T);
+      const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
+      std::uint32_t max_j = 0;
+      for (std::uint32_t k = k0; k < k1; ++k) max_j = std::max(max_j, list.partner[k]);
+      const std::size_t band = max_j >= hi && k1 > k0 ? max_j - hi + 1 : 0;
+      band_[t] = band;
       auto& buf = buffers_[t];
-      buf.assign(6 * n, 0.0);
-      const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-        ChunkForces chunk;
+      buf.assign(6 * band, 0.0);
       double* b = buf.data();
-      const Sink sink{{b, b + 1, b + 2, b + 3, b + 4, b + 5}, 6};
-      bulk_pairs(p, box, list, materials, dt, list.first[lo], list.first[hi], chunk, sink);
+      const Sink far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}, 6};
+      ChunkForces chunk;
+      bulk_pairs(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
 #pragma omp barrier
-      // Fixed-order reduction over thread buffers.
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        double a[6] = {0, 0, 0, 0, 0, 0};
-        for (int q = 0; q < T; ++q)
-          for (int c = 0; c < 6; ++c) a[c] += buffers_[q][6 * i + c];
-        p.fx[i] += a[0]; p.fy[i] += a[1]; p.fz[i] += a[2];
-        p.tx[i] += a[3]; p.ty[i] += a[4]; p.tz[i] += a[5];
+#pragma omp single
+      for (int q = 0; q < T; ++q) {
+        const std::size_t h = n * (q + 1) / T;
+        const double* bq = buffers_[q].data();
+        for (std::size_t m = 0; m < band_[q]; ++m) {
+          const std::size_t i = h + m;
+          p.fx[i] += bq[6 * m]; p.fy[i] += bq[6 * m + 1]; p.fz[i] += bq[6 * m + 2];
+          p.tx[i] += bq[6 * m + 3]; p.ty[i] += bq[6 * m + 4]; p.tz[i] += bq[6 * m + 5];
+        }
       }
     }
   }

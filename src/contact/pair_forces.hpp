@@ -1,9 +1,9 @@
 #pragma once
 // The fast contact-force driver: loops over the Verlet list, calls the
 // contact law for each pair, accumulates forces and torques. OpenMP threads
-// take contiguous blocks of particles and accumulate into private buffers
-// that are summed in a fixed order, so a run is bitwise reproducible for a
-// given thread count.
+// take contiguous blocks of particles; forces on particles beyond a
+// thread's block go to a private buffer that is added in a fixed order, so
+// a run is bitwise reproducible for a given thread count.
 #include <cstdint>
 #include <vector>
 
@@ -56,7 +56,8 @@ class ContactForces {
                std::vector<IntruderContact>* contacts = nullptr);
 
  private:
-  std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle (f, t)
+  std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle of its band (f, t)
+  std::vector<std::size_t> band_;              // per thread: particles in its band beyond its range
 };
 
 // The plain O(N^2) reference: every pair, by tag, with its own history map.

@@ -10,6 +10,7 @@
 
 #include "../common/random_packing.hpp"
 #include "contact/pair_forces.hpp"
+#include "core/threads.hpp"
 #include "integrate/simulation.hpp"
 
 using namespace granlift;
@@ -74,6 +75,28 @@ TEST(FastPath, EqualsReferenceOnDensePackingAcrossRebuilds) {
     EXPECT_LT(wt, 1e-12) << threads;
   }
   omp_set_num_threads(1);
+}
+
+TEST(FastPath, FourThreadsEqualReference) {
+  // Four blocks of >= 1,024 particles: forces across three block borders.
+  omp_set_num_threads(4);
+  integrate::Simulation sim;
+  test_support::PackingOptions o;
+  o.nx = o.ny = 16; o.nz = 17;
+  o.two_materials = false;
+  test_support::make_packing(sim, o);
+  ASSERT_GE(sim.particles.size(), 4096u);
+  ASSERT_EQ(threads_for(sim.particles.size()), 4);
+  sim.dt = 2e-6;
+  sim.neighbors = neighbor::VerletList({.skin = 2e-5});  // a thin skin: rebuilds within the test
+  double wf, wt;
+  std::size_t contacts = 0;
+  compare_with_reference(sim, 60, &wf, &wt, &contacts);
+  omp_set_num_threads(1);
+  EXPECT_GE(sim.neighbors.builds(), 2u);
+  EXPECT_GT(contacts, 1000u);
+  EXPECT_LT(wf, 1e-12);
+  EXPECT_LT(wt, 1e-12);
 }
 
 TEST(FastPath, EqualsReferenceUnderShearWithAffineRebuildCriterion) {
