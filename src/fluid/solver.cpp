@@ -51,6 +51,14 @@ Basis basis(double th, double ph) {
 }
 double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
+// int n dA over the sphere patch r = a, th in [t0, t1], ph in [p0, p1] (exact).
+Vec3 vector_area(double a, double t0, double t1, double p0, double p1) {
+  const double iss = 0.5 * (t1 - t0) - 0.25 * (std::sin(2.0 * t1) - std::sin(2.0 * t0));  // int sin^2
+  const double isc = 0.5 * (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0));   // int sin cos
+  return {a * a * iss * (std::cos(p0) - std::cos(p1)), a * a * isc * (p1 - p0),
+          a * a * iss * (std::sin(p1) - std::sin(p0))};
+}
+
 // An affine expression sum_i w_i x[idx_i] + c in the unknowns.
 struct Lin {
   std::vector<std::pair<long, double>> t;
@@ -174,12 +182,18 @@ class Discretisation {
     return l;
   }
   // u'_th on th-face j (0..nt), at cell (i, k). The pole face j = 0 has no
-  // area; where a value is needed there it is extrapolated from j = 1
-  // (first order, pole rows only). j = nt is the symmetry plane: u_th = 0.
+  // area and no unknown; where a value is needed there (face averages of
+  // the inertia terms and of the post-processing) it is the linear
+  // extrapolation 2 u(tn_1) - u(tn_2) along the meridian (second order).
+  // j = nt is the symmetry plane: u_th = 0.
   Lin UT(int i, int j, int k) const {
-    if (j == g_.nt) return {};
-    if (j == 0) j = 1;
+    if (j >= g_.nt) return {};
     Lin l;
+    if (j == 0) {
+      l.axpy(2.0, UT(i, 1, k));
+      l.axpy(-1.0, UT(i, 2, k));
+      return l;
+    }
     l.add(g_.ut(i, j, k), 1.0);
     return l;
   }
@@ -196,6 +210,14 @@ class Discretisation {
     const double h0 = g_.rc[0] - g_.a, h1 = g_.rc[1] - g_.a;
     const double den = h1 * h1 - h0 * h0;
     return {h1 * h1 / den, -h0 * h0 / den};
+  }
+
+  bool wall_order2() const { return P_.wall == Wall::NoSlip; }
+  // d f/dr at r = a from the quadratic through (a, f_w), (rc0, f0), (rc1, f1):
+  // weights of f_w, f0, f1.
+  std::array<double, 3> wall_derivative_weights() const {
+    const double h1 = g_.rc[0] - g_.a, h2 = g_.rc[1] - g_.a;
+    return {-(h1 + h2) / (h1 * h2), h2 / (h1 * (h2 - h1)), -h1 / (h2 * (h2 - h1))};
   }
 
   // ---- edge vorticity omega' (Stokes theorem on the dual face)
@@ -219,6 +241,18 @@ class Discretisation {
       l.c += 2.0 * (w0 / g_.rc[0] * uinf(g_.rc[0], g_.tn[j], g_.pc[k])[1] +
                     w1 / g_.rc[1] * uinf(g_.rc[1], g_.tn[j], g_.pc[k])[1]);
       return l;  // omega_inf has no ph component
+    }
+    if (i == 0 && wall_order2()) {
+      // No-slip wall edge: omega_ph = (1/a)[d(r u_th)/dr - du_r/dth] at r = a,
+      // d/dr one-sided through a, rc0, rc1 (second order at the wall).
+      const auto c = wall_derivative_weights();
+      Lin l;
+      l.c += c[0] * g_.a * (-uinf(g_.a, g_.tn[j], g_.pc[k])[1]) / g_.a;
+      l.axpy(c[1] * g_.rc[0] / g_.a, UT(0, j, k));
+      l.axpy(c[2] * g_.rc[1] / g_.a, UT(1, j, k));
+      l.axpy(-1.0 / (g_.a * dt), UR(0, j, k));
+      l.axpy(1.0 / (g_.a * dt), UR(0, j - 1, k));
+      return l;
     }
     Lin circ;
     circ.axpy(hi - lo, UR(i, j - 1, k));
@@ -252,6 +286,17 @@ class Discretisation {
       l.c += -2.0 * (w0 / g_.rc[0] * uinf(g_.rc[0], g_.tc[j], g_.pn[k])[2] +
                      w1 / g_.rc[1] * uinf(g_.rc[1], g_.tc[j], g_.pn[k])[2]) +
              P_.shear_rate * st;
+      return l;
+    }
+    if (i == 0 && wall_order2()) {
+      // No-slip wall edge: omega_th = (1/a)[-d(r u_ph)/dr + du_r/(sin th dph)].
+      const auto c = wall_derivative_weights();
+      Lin l;
+      l.c += -c[0] * g_.a * (-uinf(g_.a, g_.tc[j], g_.pn[k])[2]) / g_.a;
+      l.axpy(-c[1] * g_.rc[0] / g_.a, UP(0, j, k));
+      l.axpy(-c[2] * g_.rc[1] / g_.a, UP(1, j, k));
+      l.axpy(1.0 / (g_.a * st * dp), UR(0, j, k));
+      l.axpy(-1.0 / (g_.a * st * dp), UR(0, j, k - 1));
       return l;
     }
     Lin circ;
@@ -369,8 +414,9 @@ class Discretisation {
     wth.axpy(0.5, ET(i, j, k));
     wth.axpy(0.5, ET(i, j, k + 1));
     Lin wph;
-    if (j == 0) {
-      wph = EP(i, 1, k);
+    if (j == 0) {  // omega_ph at the pole edge: linear extrapolation (as UT)
+      wph.axpy(1.5, EP(i, 1, k));
+      wph.axpy(-0.5, EP(i, 2, k));
     } else {
       wph.axpy(0.5, EP(i, j, k));
       wph.axpy(0.5, EP(i, j + 1, k));
@@ -621,7 +667,10 @@ GridSize grid_size(const Problem& p) {
       throw FluidError("fluid: grid needs n_r >= 3, n_theta >= 2, n_phi >= 8 and a multiple of 4");
     return g;
   }
-  // Cells of aspect ratio ~1: d(ln r) = d(theta) = d(phi).
+  // d(theta) = d(phi), and two radial cells per d(theta) in ln r: the
+  // one-sided second-order wall vorticity and wall shear need the radial
+  // resolution (drag -3.6 % at one cell per d(theta), n_theta = 8, against
+  // -1.4 % at two), and the far field r > 100a needs it too (docs/fluid.md).
   int nt = 8;
   if (p.grid == GridLevel::Medium) nt = 12;
   if (p.grid == GridLevel::Fine) nt = 16;
@@ -629,7 +678,7 @@ GridSize grid_size(const Problem& p) {
   GridSize g;
   g.n_theta = nt;
   g.n_phi = 4 * nt;
-  g.n_r = std::max(3, static_cast<int>(std::lround(std::log(p.outer_radius) / dth)));
+  g.n_r = std::max(3, static_cast<int>(std::lround(2.0 * std::log(p.outer_radius) / dth)));
   return g;
 }
 
@@ -747,12 +796,15 @@ Result solve(const Problem& p, const Progress& progress) {
   auto cell_u_total = [&](int i, int j, int k) {
     const double ur = 0.5 * (ev(d.UR(i, j, k)) + d.uinf(g.rn[i], g.tc[j], g.pc[k])[0] +
                              ev(d.UR(i + 1, j, k)) + d.uinf(g.rn[i + 1], g.tc[j], g.pc[k])[0]);
-    auto ut_tot = [&](int jj) {
-      if (jj == g.nt) return 0.0;  // symmetry plane: u_th = 0 (u_inf,th = 0 there too)
-      if (jj == 0) jj = 1;         // pole face: extrapolated from the first face
+    auto ut_face = [&](int jj) {
+      if (jj >= g.nt) return 0.0;  // symmetry plane: u_th = 0 (u_inf,th = 0 there too)
       return ev(d.UT(i, jj, k)) + d.uinf(g.rc[i], g.tn[jj], g.pc[k])[1];
     };
-    const double ut = 0.5 * (ut_tot(j) + ut_tot(j + 1));
+    // Pole cells: the total u_th at tc_0 by the same linear extrapolation
+    // through tn_1 and tn_2 for u' and u_inf alike (UT's pole rule applied to
+    // u' alone, with u_inf averaged otherwise, would leave an O(dt^2 u_s)
+    // mismatch that the wall-slope fit divides by the wall distance).
+    const double ut = j == 0 ? 1.5 * ut_face(1) - 0.5 * ut_face(2) : 0.5 * (ut_face(j) + ut_face(j + 1));
     const double uph = 0.5 * (ev(d.UP(i, j, k)) + d.uinf(g.rc[i], g.tc[j], g.pn[k])[2] +
                               ev(d.UP(i, j, k + 1)) + d.uinf(g.rc[i], g.tc[j], g.pn[k + 1])[2]);
     return std::array<double, 3>{ur, ut, uph};
@@ -826,20 +878,29 @@ Result solve(const Problem& p, const Progress& progress) {
       const Vec3 vis{tau_n * B.er.x + tau_t * B.et.x + tau_p * B.ep.x,
                      tau_n * B.er.y + tau_t * B.et.y + tau_p * B.ep.y,
                      tau_n * B.er.z + tau_t * B.et.z + tau_p * B.ep.z};
-      const Vec3 t{-P * B.er.x + vis.x, -P * B.er.y + vis.y, -P * B.er.z + vis.z};
       const double area = a * a * g.dp * (std::cos(g.tn[j]) - std::cos(g.tn[j + 1]));
+      // Exact vector area S = int n dA of the cell. The cell pressure acts on
+      // S (the finite-volume force), and the reported normal is S/|S|, the
+      // direction of the cell's area centroid: the pressure unknown is a cell
+      // average, i.e. the value at the centroid to second order. In the pole
+      // cells the centroid lies at 2 dt/3, not at tc_0 = dt/2; comparing P
+      // with the exact value at n(tc_0) left a first-order error there
+      // (docs/fluid.md, "Surface pressure order").
+      const Vec3 S = vector_area(a, g.tn[j], g.tn[j + 1], g.pn[k], g.pn[k + 1]);
+      const double Sn = std::sqrt(dot(S, S));
+      const Vec3 t{-P * S.x / area + vis.x, -P * S.y / area + vis.y, -P * S.z / area + vis.z};
       SurfaceCell c;
       c.theta = th;
       c.phi = ph;
-      c.nx = B.er.x;
-      c.ny = B.er.y;
-      c.nz = B.er.z;
+      c.nx = S.x / Sn;
+      c.ny = S.y / Sn;
+      c.nz = S.z / Sn;
       c.area = area;
       c.pressure = P;
       c.shear_x = vis.x;
       c.shear_y = vis.y;
       c.shear_z = vis.z;
-      c.P_z = -P * c.nz;
+      c.P_z = -P * S.z / area;  // cell average of -P n_z
       c.tau_z = vis.z;
       c.sigma_z = c.P_z + c.tau_z;
       res.surface.push_back(c);
@@ -852,9 +913,10 @@ Result solve(const Problem& p, const Progress& progress) {
       // Both halves: x and z components double, y cancels.
       Fx += 2.0 * t.x * area;
       Fz += 2.0 * t.z * area;
-      Ty += 2.0 * a * (c.nz * t.x - c.nx * t.z) * area;
+      // Torque: the pressure on a sphere has none (r parallel to n).
+      Ty += 2.0 * a * (B.er.z * vis.x - B.er.x * vis.z) * area;
       if (c.nx > 0) Flh += 2.0 * t.z * area;
-      if (P > 0) Fpp += -2.0 * P * c.nz * area;
+      if (P > 0) Fpp += -2.0 * P * S.z;
     }
   res.surface.insert(res.surface.end(), mirror.begin(), mirror.end());
   res.drag = Fx;
