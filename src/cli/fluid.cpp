@@ -1,5 +1,6 @@
 // `granlift fluid CASE --slip LIST [--wall no-slip|free-slip]
-//  [--grid coarse|medium|fine] [--outer-radius A] --out DIR`:
+//  [--grid coarse|medium|fine | --grid-size NRxNTxNP] [--outer-radius A]
+//  [--far-field upwind|central] --out DIR`:
 // steady Navier-Stokes flow past the fixed, non-rotating intruder in the
 // Newtonian analogue of a case (paper Sec. 3.4): d_i = R d, I = gamma0 d /
 // sqrt(P0/rho), eta = mu(I) P0 / gamma0, rho_f = rho phi.
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -35,6 +37,8 @@ struct FluidOptions {
   std::vector<std::string> sets;
   std::string wall = "no-slip";
   std::string grid = "coarse";
+  std::string grid_size;  // "NRxNTxNP", overrides grid
+  std::string far_field = "upwind";
   double outer_radius = 200.0;
   double packing_fraction = theory::kDefaultPackingFraction;
   double memory_limit_gb = 12.0;
@@ -64,6 +68,19 @@ std::vector<double> parse_slips(const std::string& list) {
   return out;
 }
 
+// "54x8x32" -> {n_r, n_theta, n_phi}; the solver checks the values.
+fluid::GridSize parse_grid_size(const std::string& s) {
+  fluid::GridSize g;
+  char x1 = 0, x2 = 0;
+  std::istringstream in(s);
+  std::string rest;
+  if (!(in >> g.n_r >> x1 >> g.n_theta >> x2 >> g.n_phi) || x1 != 'x' || x2 != 'x' || (in >> rest) ||
+      g.n_r < 3 || g.n_theta < 2 || g.n_phi < 8 || g.n_phi % 4 != 0)
+    throw CLI::ValidationError("--grid-size", "'" + s + "' is not NRxNTxNP with n_r >= 3, n_theta >= 2 and "
+                                              "n_phi >= 8 a multiple of 4, e.g. 54x8x32");
+  return g;
+}
+
 // File-name tag of a slip velocity: 0.05 -> "0.05", -0.1 -> "-0.1".
 std::string slip_tag(double u) { return fmt::format("{:g}", u); }
 
@@ -85,6 +102,13 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::IsMember({"no-slip", "free-slip"}));
   cmd->add_option("--grid", opt->grid, "grid level: coarse (default), medium or fine")
       ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cmd->add_option("--grid-size", opt->grid_size,
+                  "explicit cells NRxNTxNP (r, theta over the half, phi), overriding --grid")
+      ->excludes("--grid");
+  cmd->add_option("--far-field", opt->far_field,
+                  "far-field advection: upwind (default; hybrid, artificial viscosity where the cell "
+                  "Peclet number exceeds 2) or central")
+      ->check(CLI::IsMember({"upwind", "central"}));
   cmd->add_option("--outer-radius", opt->outer_radius,
                   "outer boundary radius in intruder radii a (default 200), > 2")
       ->check(CLI::Range(2.0 + 1e-9, 1e6));
@@ -97,6 +121,8 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--out", opt->out, "output directory (created if missing)")->required();
   cmd->callback([opt, &ctx]() {
     const std::vector<double> slips = parse_slips(opt->slip_list);
+    std::optional<fluid::GridSize> explicit_grid;
+    if (!opt->grid_size.empty()) explicit_grid = parse_grid_size(opt->grid_size);
     io::CaseSpec c;
     try {
       c = io::load_case(opt->case_path, opt->sets);
@@ -121,6 +147,8 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
     base.grid = opt->grid == "fine"     ? fluid::GridLevel::Fine
                 : opt->grid == "medium" ? fluid::GridLevel::Medium
                                         : fluid::GridLevel::Coarse;
+    base.grid_size = explicit_grid;
+    base.upwind = opt->far_field == "upwind";
     base.outer_radius = opt->outer_radius;
     base.memory_limit = opt->memory_limit_gb * 1e9;
 
@@ -139,8 +167,9 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
     csv << fmt::format(
         "# granlift fluid {}: units slip_velocity m/s, slip_scaled = u_s/(gamma0 (d_i+d)) (-), "
         "lift/drag N (+z/+x), torque_y N m; rho_f={:.10g} kg/m3 eta={:.10g} Pa s a={:.10g} m "
-        "gamma0={:.10g} 1/s P0={:.10g} Pa wall={} grid={} outer_radius={:g}a\n",
-        opt->case_path, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall, opt->grid,
+        "gamma0={:.10g} 1/s P0={:.10g} Pa wall={} grid={} ({}x{}x{}) far_field={} outer_radius={:g}a\n",
+        opt->case_path, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall,
+        explicit_grid ? "explicit" : opt->grid, est.grid.n_r, est.grid.n_theta, est.grid.n_phi, opt->far_field,
         opt->outer_radius);
     csv << "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
            "lift_positive_pressure\n";

@@ -54,6 +54,9 @@ TEST(FluidCli, BadArgumentsExitTwoNamingTheFlag) {
                         Case{"--slip 0.1,abc --out " + o, "--slip"},
                         Case{"--slip 0.1 --wall sticky --out " + o, "--wall"},
                         Case{"--slip 0.1 --outer-radius 1 --out " + o, "--outer-radius"},
+                        Case{"--slip 0.1 --grid-size 10x8x30 --out " + o, "--grid-size"},
+                        Case{"--slip 0.1 --grid-size 10x8 --out " + o, "--grid-size"},
+                        Case{"--slip 0.1 --far-field sideways --out " + o, "--far-field"},
                         Case{"--slip 0.1", "--out"}}) {
     const CliRun r = run_cli("fluid " + c + " " + k.args);
     EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out;
@@ -77,4 +80,16 @@ TEST(FluidCli, TinyRunWritesTheThreeFiles) {
   // Row: u_s = 0.1 and u*_s = 0.1/(5 * 0.02) = 1.
   const std::string row = first_line(d / "out" / "fluid.csv", 2);
   EXPECT_EQ(row.rfind("0.1,1,", 0), 0u) << row;
+}
+
+TEST(FluidCli, ExplicitGridAndCentralFarField) {
+  if (!fs::exists(GRANLIFT_BINARY)) GTEST_SKIP() << "granlift binary not built";
+  const fs::path d = scratch("grid");
+  const CliRun r = run_cli("fluid " + (d / "case.toml").string() +
+                           " --slip 0.1 --outer-radius 3 --grid-size 4x4x16 --far-field central --out " +
+                           (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("grid 4x4x16"), std::string::npos) << r.out;
+  const std::string units = first_line(d / "out" / "fluid.csv");
+  EXPECT_NE(units.find("grid=explicit (4x4x16) far_field=central"), std::string::npos) << units;
 }

@@ -17,8 +17,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // Base case (paper Sec. 3.4): d_i = 1.5 cm, rho_f = 1450, eta = 77.72,
-// gamma0 = 5, P0 = 1000, domain 200 a; a small test grid (n_theta = 6,
-// ~7 s per solve) unless a level is given.
+// gamma0 = 5, P0 = 1000, domain 200 a; a small test grid (40 x 6 x 24,
+// ~10 s per solve) unless a level is given.
 gf::Problem base_case(double us, int n_theta = 6, double outer = 200.0) {
   gf::Problem p;
   p.radius = 0.0075;
@@ -30,7 +30,8 @@ gf::Problem base_case(double us, int n_theta = 6, double outer = 200.0) {
   p.outer_radius = outer;
   if (n_theta > 0) {
     const double dth = 0.5 * kPi / n_theta;
-    p.grid_size = gf::GridSize{static_cast<int>(std::lround(std::log(outer) / dth)), n_theta, 4 * n_theta};
+    // Two radial cells per d(theta) in ln r, as the grid levels.
+    p.grid_size = gf::GridSize{static_cast<int>(std::lround(2.0 * std::log(outer) / dth)), n_theta, 4 * n_theta};
   }
   p.field_points = 21;
   return p;
