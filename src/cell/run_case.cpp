@@ -179,8 +179,10 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                "sem = standard error of the mean accounting for time correlation (Zhang 2006)";
   j["case"] = io::case_to_json(c);
   j["version"] = GRANLIFT_VERSION;
+  const auto leaks = cell.wall_leaks();
   j["particles"] = {{"total", cell.counts().total}, {"bed", cell.counts().bed},
-                    {"wall", cell.counts().wall}, {"intruder", 1}};
+                    {"wall", cell.counts().wall}, {"intruder", 1},
+                    {"bed_in_walls", leaks.in_walls}, {"bed_beyond_walls", leaks.beyond}};
   j["derived"] = {{"inertial_number", sc.inertial_number}, {"mu_I", sc.mu_I},
                   {"viscosity", sc.viscosity}, {"controller_gain", sc.controller_gain},
                   {"rayleigh_time", sc.rayleigh_time}, {"intruder_diameter", sc.d_i},

@@ -275,6 +275,19 @@ void ShearCell::post_force(integrate::Simulation& s) {
     p.fz[I] += -spec_.intruder.spring_stiffness * p.z[I];
 }
 
+ShearCell::WallLeaks ShearCell::wall_leaks() const {
+  const auto& p = sim_.particles;
+  const double h = walls_.half_gap, outer = h + 1.9 * scales_.d;
+  WallLeaks w;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != kBed) continue;
+    const double a = std::abs(p.z[i]);
+    w.in_walls += a > h && a <= outer;
+    w.beyond += a > outer;
+  }
+  return w;
+}
+
 void ShearCell::step() {
   // The walls' half-gap advances with the drift that is about to happen.
   walls_.half_gap += walls_.velocity * sim_.dt;

@@ -50,6 +50,15 @@ class ShearCell {
 
   // Advances one time step with all boundary conditions and controllers.
   void step();
+
+  // Bed particles whose centres are among the wall particles (|z| between
+  // the inner layer's plane h and h + 1.9 d) and beyond both layers (leaked
+  // through holes of the random walls: they no longer take part). A
+  // healthy cell has none beyond; a few in the walls' pockets are normal.
+  struct WallLeaks {
+    std::size_t in_walls = 0, beyond = 0;
+  };
+  WallLeaks wall_leaks() const;
   // The observables now.
   measure::Sample sample() const;
 

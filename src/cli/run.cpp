@@ -32,6 +32,11 @@ std::string fmt_summary(const nlohmann::json& j) {
                    j["particles"]["total"].get<std::size_t>(),
                    j["performance"]["particle_steps_per_second"].get<double>(),
                    j["performance"]["threads"].get<int>(), j["performance"]["wall_seconds"].get<double>());
+  const auto& parts = j["particles"];
+  if (parts.contains("bed_beyond_walls") && parts["bed_beyond_walls"].get<std::size_t>() > 0)
+    s += fmt::format("  warning: {} bed particle(s) leaked through the rough walls by the end "
+                     "(particles.bed_beyond_walls in summary.json)\n",
+                     parts["bed_beyond_walls"].get<std::size_t>());
   return s;
 }
 }  // namespace
