@@ -34,6 +34,7 @@ from matplotlib.patches import Circle
 
 from . import style
 from .data import DataError, read_csv, to_float
+from .fluid_data import fluid_surfaces_or_reason, pathlines
 from .registry import Skip, figure
 
 MAX_COLUMNS = 6  # the paper shows u*_s = 0, 0.5, 1, 2, 3, 5
@@ -143,15 +144,31 @@ def mirrored(s, col):
 
 
 # ---------------------------------------------------------------- sphere maps
-def sphere_view(ax, s, col, norm, cmap):
-    """Orthographic view from -y of the y < 0 hemisphere (x right, z up)."""
+def band_edges(s):
+    """theta band edges of a surface table (theta-major rows, bands of equal
+    theta). From the band areas, so both the granular equal-area bins and the
+    fluid solver's uniform-theta cells come out right: a band's area is
+    2 pi a^2 (cos t0 - cos t1)."""
+    nt, nph = grid_of(s)
+    band = s["area"].reshape(nt, nph).sum(axis=1)
+    total = band.sum()
+    if not (np.all(np.isfinite(band)) and total > 0):
+        ct = 1.0 - 2.0 * np.arange(nt + 1) / nt  # equal-area fallback
+    else:
+        ct = 1.0 - 2.0 * np.concatenate([[0.0], np.cumsum(band)]) / total
+    return np.arccos(np.clip(ct, -1, 1))
+
+
+def sphere_view(ax, s, col, norm, cmap, mask=None, masked_colour="0.88"):
+    """Orthographic view from -y of the y < 0 hemisphere (x right, z up).
+    ``mask`` (n_theta x n_phi, bool) marks the bins to colour; the others
+    are drawn in ``masked_colour``."""
     nt, nph = grid_of(s)
     v = mirrored(s, col)
-    # Band edges uniform in cos(theta); the front hemisphere is theta > pi/2.
-    ct = 1.0 - 2.0 * np.arange(nt + 1) / nt
-    th_e = np.arccos(np.clip(ct, -1, 1))
+    # The front hemisphere is theta > pi/2.
+    th_e = band_edges(s)
     ph_e = 2 * np.pi * np.arange(nph + 1) / nph
-    polys, vals = [], []
+    polys, vals, grey = [], [], []
     for j in range(nt):
         if th_e[j + 1] <= np.pi / 2 + 1e-12:
             continue  # back hemisphere (drawn through the mirror average)
@@ -163,9 +180,15 @@ def sphere_view(ax, s, col, norm, cmap):
             ps = np.linspace(p0, p1, 6)
             edge = ([(t0, p) for p in ps] + [(t, p1) for t in ts[1:]] +
                     [(t1, p) for p in ps[::-1][1:]] + [(t, p0) for t in ts[::-1][1:]])
-            polys.append([(math.sin(t) * math.sin(p), math.sin(t) * math.cos(p))
-                          for t, p in edge])
-            vals.append(v[j, k])
+            poly = [(math.sin(t) * math.sin(p), math.sin(t) * math.cos(p)) for t, p in edge]
+            if mask is not None and not mask[j, k]:
+                grey.append(poly)
+            else:
+                polys.append(poly)
+                vals.append(v[j, k])
+    if grey:
+        ax.add_collection(PolyCollection(grey, facecolors=masked_colour, edgecolors="face",
+                                         linewidths=0.2))
     pc = PolyCollection(polys, array=np.array(vals), cmap=cmap, norm=norm,
                         edgecolors="face", linewidths=0.2)
     ax.add_collection(pc)
@@ -173,65 +196,182 @@ def sphere_view(ax, s, col, norm, cmap):
     ax.set_xlim(-1.05, 1.05)
     ax.set_ylim(-1.05, 1.05)
     ax.set_aspect("equal")
+    blank_axes(ax)
+    return pc
+
+
+def blank_axes(ax):
     ax.set_xticks([])
     ax.set_yticks([])
     for sp in ax.spines.values():
         sp.set_visible(False)
-    return pc
+
+
+class MapRow:
+    """One row of sphere maps: a surface table (or None: an empty panel) per
+    column, the column to draw, its colour-bar label and colour mode:
+    "seq" (0..max, viridis), "div" (symmetric about 0, PuOr_r: orange up,
+    purple down) or "signed" (a pressure that may be negative: white at 0,
+    red positive, blue negative; seq when it never is)."""
+
+    def __init__(self, surfs, col, label, mode, name="", titles=None, notes=None):
+        self.surfs, self.col, self.label, self.mode = surfs, col, label, mode
+        self.name, self.titles, self.notes = name, titles, notes
+
+
+def row_norm(vals, mode):
+    vals = vals[np.isfinite(vals)]
+    if vals.size == 0:
+        vals = np.zeros(1)
+    # 98th percentile: a few bins with rare hard contacts would otherwise
+    # set the scale (the colour bar is extended beyond it).
+    vmax = float(np.percentile(np.abs(vals), 98)) or float(np.max(np.abs(vals))) or 1.0
+    if mode == "signed" and np.percentile(vals, 1) < 0:
+        lo = float(np.percentile(vals, 1))
+        hi = max(float(np.percentile(vals, 99)), 1e-9 * abs(lo))
+        return TwoSlopeNorm(vcenter=0.0, vmin=lo, vmax=hi), "RdBu_r", "both"
+    if mode == "div":
+        return TwoSlopeNorm(vcenter=0.0, vmin=-vmax, vmax=vmax), "PuOr_r", "both"
+    return plt.Normalize(0.0, vmax), "viridis", "max"
+
+
+def sphere_rows(ctx, rows, column_titles, stem, first_letter="a", footer=None):
+    """Rows of sphere maps (one colour scale per row), panels lettered
+    row by row (empty panels get no letter)."""
+    ncol = len(column_titles)
+    style.apply()
+    named = any(r.name for r in rows)
+    fig, axes = plt.subplots(len(rows), ncol,
+                             figsize=(min(style.DOUBLE_COL, 1.25 * ncol + 0.9 + 0.25 * named),
+                                      1.35 * len(rows) + 0.3),
+                             squeeze=False)
+    letter = ord(first_letter)
+    for r, row in enumerate(rows):
+        present = [s for s in row.surfs if s is not None]
+        vals = np.concatenate([mirrored(s, row.col).ravel() for s in present])
+        norm, cmap, extend = row_norm(vals, row.mode)
+        pc = None
+        for k, s in enumerate(row.surfs):
+            ax = axes[r][k]
+            t = row.titles[k] if row.titles else column_titles[k]
+            if s is None:
+                blank_axes(ax)
+                ax.set_xlim(-1.05, 1.05)
+                ax.set_ylim(-1.05, 1.05)
+                ax.set_aspect("equal")
+                ax.add_patch(Circle((0, 0), 1.0, fill=False, lw=0.5, ls=":", color="0.6"))
+                ax.text(0, 0, "no %s\ncase" % (row.name.split()[0] if row.name else "data"),
+                        ha="center", va="center", fontsize=6.5, color="0.5")
+                ax.set_title(t, fontsize=7.5, color="0.5")
+                continue
+            pc = sphere_view(ax, s, row.col, norm, cmap)
+            ax.set_title("(%s) %s" % (chr(letter), t), fontsize=7.5)
+            if row.notes and row.notes[k]:
+                ax.text(0, -1.12, row.notes[k], ha="center", va="top", fontsize=6)
+            letter += 1
+        if row.name:
+            axes[r][0].text(-1.25, 0, row.name, rotation=90, ha="right", va="center",
+                            fontsize=7.5)
+        cb = fig.colorbar(pc, ax=list(axes[r]), shrink=0.85, pad=0.02, extend=extend)
+        cb.set_label(row.label + " (Pa)")
+    fig.text(0.02, 0.01, footer or r"view from $-y$: $x$ right, $z$ up", fontsize=6.5)
+    ctx.save(fig, stem)
 
 
 def sphere_row(ctx, cases, cols, labels, stem, title_fmt, diverging, first_letter="a",
                titles=None):
-    """One row per column name in `cols`, one panel per case."""
+    """One row per column name in `cols`, one panel per granular case."""
     surfs = [read_surface(c) for c in cases]
-    ncol = len(cases)
-    fig, axes = plt.subplots(len(cols), ncol, figsize=(min(style.DOUBLE_COL, 1.25 * ncol + 0.9),
-                                                      1.35 * len(cols) + 0.3),
-                             squeeze=False)
-    style.apply()
-    letter = ord(first_letter)
-    for r, col in enumerate(cols):
-        vals = np.concatenate([mirrored(s, col).ravel() for s in surfs])
-        # 98th percentile: a few bins with rare hard contacts would otherwise
-        # set the scale (the colour bar is extended beyond it).
-        vmax = float(np.nanpercentile(np.abs(vals), 98)) or float(np.nanmax(np.abs(vals))) or 1.0
-        if diverging:
-            norm, cmap = TwoSlopeNorm(vcenter=0.0, vmin=-vmax, vmax=vmax), "PuOr_r"
+    titles = titles or [title_fmt % c.slip_scaled for c in cases]
+    rows = [MapRow(surfs, col, lab, "div" if diverging else "seq")
+            for col, lab in zip(cols, labels)]
+    sphere_rows(ctx, rows, titles, stem, first_letter=first_letter)
+
+
+# ---------------------------------------------------------------- granular + fluid
+def _key(us):
+    return round(float(us), 6)
+
+
+def granular_and_fluid(ctx, name, need="surface.csv", kind="surface"):
+    """(columns u*_s, {u*: granular case}, fluid set or None, {u*: fluid u_s}).
+    Columns are the u*_s of either (matched by u*_s to 6 digits), at most
+    MAX_COLUMNS: those both have first, the rest spread over the range.
+    Skip when neither has data; a note when one is missing."""
+    try:
+        cases = slip_series(ctx, need, name)
+        why_g = None
+    except Skip as e:
+        cases, why_g = [], str(e)
+    fl, why_f = fluid_surfaces_or_reason(ctx, kind)
+    if not cases and fl is None:
+        raise Skip("%s; and %s" % (why_g, why_f))
+    g = {_key(c.slip_scaled): c for c in cases}
+    f = {}
+    if fl is not None:
+        for u in fl.slips(kind):
+            f.setdefault(_key(fl.slip_scaled(u)), u)
+    if why_g:
+        ctx.note("%s: fluid (CFD) rows only: %s" % (name, why_g))
+    if why_f:
+        ctx.note("%s: no fluid (CFD) rows: %s" % (name, why_f))
+    keys = sorted(set(g) | set(f))
+    if len(keys) > MAX_COLUMNS:
+        both = [k for k in keys if k in g and k in f]
+        rest = [k for k in keys if k not in both]
+        n = MAX_COLUMNS - len(both)
+        if n <= 0:
+            both = [both[i] for i in np.unique(np.round(
+                np.linspace(0, len(both) - 1, MAX_COLUMNS)).astype(int))]
+            rest = []
         else:
-            norm, cmap = plt.Normalize(0.0, vmax), "viridis"
-        pc = None
-        for k, (c, s) in enumerate(zip(cases, surfs)):
-            ax = axes[r][k]
-            pc = sphere_view(ax, s, col, norm, cmap)
-            t = titles[k] if titles else title_fmt % c.slip_scaled
-            ax.set_title("(%s) %s" % (chr(letter), t), fontsize=7.5)
-            letter += 1
-        cb = fig.colorbar(pc, ax=list(axes[r]), shrink=0.85, pad=0.02,
-                          extend="both" if diverging else "max")
-        cb.set_label(labels[r] + " (Pa)")
-    fig.text(0.02, 0.01, r"view from $-y$: $x$ right, $z$ up", fontsize=6.5)
-    ctx.save(fig, stem)
+            rest = [rest[i] for i in np.unique(np.round(
+                np.linspace(0, len(rest) - 1, n)).astype(int))]
+        ctx.note("%s: %d slips available, %d shown" % (name, len(keys), len(both) + len(rest)))
+        keys = sorted(both + rest)
+    if g and f and fl is not None:
+        R = cases[0].size_ratio
+        if abs(fl.size_ratio - R) > 1e-3 * R:
+            ctx.note("%s: granular R = %g, fluid R = %.3g (d_i = %g m); columns matched by u*_s"
+                     % (name, R, fl.size_ratio, 2 * fl.a))
+    return keys, g, fl, f
 
 
-@figure("fig10", "pressure P on the intruder surface vs u*_s (granular)")
+def _rows_for(ctx, name, specs):
+    """Rows granular/fluid per (col, label, mode) spec; column titles."""
+    keys, g, fl, f = granular_and_fluid(ctx, name)
+    titles = [r"$u^*_\mathrm{s}=%g$" % k for k in keys]
+    gs = [read_surface(g[k]) if k in g else None for k in keys] if g else None
+    fs = [fl.surface(f[k]) if k in f else None for k in keys] if f else None
+    rows = []
+    two = gs is not None and fs is not None
+    for col, lab, mode in specs:
+        if gs is not None:
+            rows.append(MapRow(gs, col, lab, mode,
+                               "granular (DEM)" if two else ""))
+        if fs is not None:
+            fmode = "signed" if mode == "seq" else mode
+            rows.append(MapRow(fs, col, lab, fmode, "fluid (CFD)"))
+    return rows, titles
+
+
+@figure("fig10", "pressure P on the intruder surface vs u*_s (granular; fluid row from fluid/)")
 def fig10(ctx):
-    cases = slip_series(ctx, "surface.csv", "fig10")
-    sphere_row(ctx, cases, ["pressure"], [r"$P$"], "fig10_surface_pressure",
-               r"$u^*_\mathrm{s}=%g$", diverging=False)
+    rows, titles = _rows_for(ctx, "fig10", [("pressure", r"$P$", "seq")])
+    sphere_rows(ctx, rows, titles, "fig10_surface_pressure")
 
 
-@figure("fig13", "net vertical stress sigma_z on the intruder vs u*_s (granular)")
+@figure("fig13", "net vertical stress sigma_z on the intruder vs u*_s (granular; fluid row)")
 def fig13(ctx):
-    cases = slip_series(ctx, "surface.csv", "fig13")
-    sphere_row(ctx, cases, ["sigma_z"], [r"$\sigma_z$"], "fig13_surface_sigma_z",
-               r"$u^*_\mathrm{s}=%g$", diverging=True)
+    rows, titles = _rows_for(ctx, "fig13", [("sigma_z", r"$\sigma_z$", "div")])
+    sphere_rows(ctx, rows, titles, "fig13_surface_sigma_z")
 
 
-@figure("fig14", "vertical shear tau_z and normal P_z on the intruder vs u*_s (granular)")
+@figure("fig14", "vertical shear tau_z and normal P_z on the intruder vs u*_s (granular; fluid)")
 def fig14(ctx):
-    cases = slip_series(ctx, "surface.csv", "fig14")
-    sphere_row(ctx, cases, ["tau_z", "P_z"], [r"$\tau_z$", r"$P_z$"], "fig14_surface_tau_z_P_z",
-               r"$u^*_\mathrm{s}=%g$", diverging=True)
+    rows, titles = _rows_for(ctx, "fig14", [("tau_z", r"$\tau_z$", "div"),
+                                            ("P_z", r"$P_z$", "div")])
+    sphere_rows(ctx, rows, titles, "fig14_surface_tau_z_P_z")
 
 
 @figure("fig12bg", "tau_z and P_z on the intruder for omega*_0 = 0, +1, -1 at u*_s = 2")
@@ -276,26 +416,61 @@ def edges(c):
     return np.concatenate([[c[0] - h[0] / 2], c[:-1] + h / 2, [c[-1] + h[-1] / 2]])
 
 
-@figure("fig9", "xz pressure field, pathlines and packing fraction around the intruder")
+@figure("fig9", "xz pressure field and pathlines around the intruder (granular; fluid row)")
 def fig9(ctx):
-    cases = slip_series(ctx, "field_xz.csv", "fig9")
-    ncol = len(cases)
+    keys, g, fl, f = granular_and_fluid(ctx, "fig9", need="field_xz.csv", kind="field")
+    ncol = len(keys)
+    nrow = (1 if g else 0) + (1 if f else 0)
     style.apply()
-    fig, axes = plt.subplots(1, ncol, figsize=(min(style.DOUBLE_COL, 1.6 * ncol + 0.8), 2.9),
-                             squeeze=False)
-    axes = axes[0]
-    grids = [field_grid(c) for c in cases]
-    pmax = max(float(np.nanmax(g[2]["pressure"])) for g in grids) or 1.0
-    norm = plt.Normalize(0.0, min(pmax, 3.0 * np.nanmedian(grids[0][2]["pressure"][
-        grids[0][2]["packing_fraction"] > 0.3]) if np.any(grids[0][2]["packing_fraction"] > 0.3)
-        else pmax))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(min(style.DOUBLE_COL, 1.6 * ncol + 0.8),
+                                                  2.9 * nrow), squeeze=False)
+    r = 0
+    if g:
+        _granular_field_row(ctx, fig, axes[r], [g.get(k) for k in keys], keys,
+                            "granular (DEM)" if f else None)
+        r += 1
+    if f:
+        _fluid_field_row(ctx, fig, axes[r], fl, [f.get(k) for k in keys], keys,
+                         "fluid (CFD)")
+    ctx.save(fig, "fig9_flow_field")
+
+
+def _empty_panel(ax, us, what):
+    blank_axes(ax)
+    ax.text(0.5, 0.5, "no %s case" % what, transform=ax.transAxes, ha="center",
+            va="center", fontsize=7, color="0.5")
+    ax.set_title(r"$u^*_\mathrm{s}=%g$" % us, fontsize=8, color="0.5")
+
+
+def _row_label(ax, text):
+    if text:
+        ax.annotate(text, xy=(0, 0.5), xycoords="axes fraction", xytext=(-28, 0),
+                    textcoords="offset points", rotation=90, ha="right", va="center",
+                    fontsize=8)
+
+
+def _granular_field_row(ctx, fig, axes, cases, keys, label):
+    present = [c for c in cases if c is not None]
+    grids = {id(c): field_grid(c) for c in present}
+    g0 = grids[id(present[0])][2]
+    pmax = max(float(np.nanmax(grids[id(c)][2]["pressure"])) for c in present) or 1.0
+    dense = g0["packing_fraction"] > 0.3
+    norm = plt.Normalize(0.0, min(pmax, 3.0 * np.nanmedian(g0["pressure"][dense]))
+                         if np.any(dense) else pmax)
+    us_max = max(c.slip_scaled for c in present)
+    ends = (id(present[0]), id(present[-1]))
     im = None
-    for k, (c, (xs, zs, g)) in enumerate(zip(cases, grids)):
+    first = True
+    for k, c in enumerate(cases):
         ax = axes[k]
+        if c is None:
+            _empty_panel(ax, keys[k], "granular")
+            continue
+        xs, zs, g = grids[id(c)]
         d, R = c.d, c.size_ratio
         # Tall enough for the zero-velocity line of the largest slip shown.
         zfield = 0.5 * (zs[-1] - zs[0]) / d
-        zlim = min(zfield, max(2.5 * R + 1, 1.15 * (R + 1) * cases[-1].slip_scaled + 1))
+        zlim = min(zfield, max(2.5 * R + 1, 1.15 * (R + 1) * us_max + 1))
         xlim = min(0.5 * (xs[-1] - xs[0] + (xs[1] - xs[0])) / d, 2.5 * R + 1)
         im = ax.pcolormesh(edges(xs) / d, edges(zs) / d, g["pressure"], cmap="Reds", norm=norm,
                            shading="flat", rasterized=True)
@@ -312,7 +487,7 @@ def fig9(ctx):
         z0 = (R + 1) * c.slip_scaled
         if abs(z0) < zlim:
             ax.axhline(z0, color="m", lw=0.8)
-        if k in (0, ncol - 1):
+        if id(c) in ends:
             ax.add_patch(Circle((0, 0), c.exclusion * R, fill=False, ls="--", lw=0.8,
                                 color="orange", zorder=4))
         ax.set_xlim(-xlim, xlim)
@@ -320,8 +495,10 @@ def fig9(ctx):
         ax.set_aspect("equal")
         ax.set_title(r"$u^*_\mathrm{s}=%g$" % c.slip_scaled, fontsize=8)
         ax.set_xlabel(r"$x/d$")
-        if k == 0:
+        if first:
             ax.set_ylabel(r"$z/d$")
+            _row_label(ax, label)
+            first = False
         # Inset: packing fraction near the intruder, phi = 0.3 contour white.
         ins = ax.inset_axes([0.6, 0.02, 0.38, 0.3])
         ext = 1.2 * R
@@ -340,7 +517,63 @@ def fig9(ctx):
         ins.set_yticks([])
     cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02)
     cb.set_label(r"$P$ (Pa)")
-    ctx.save(fig, "fig9_flow_field")
+
+
+def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
+    """Fluid pressure (white at P = 0, blue below) and pathlines from
+    fluid_field_<u>.csv; lengths in units of the bed diameter d of the
+    case (fluid.csv), as the paper does (d = 5 mm)."""
+    d, R, a = fl.d, fl.size_ratio, fl.a
+    present = [(k, u) for k, u in zip(keys, slips) if u is not None]
+    fields = {u: fl.field(u) for _, u in present}
+    allp = np.concatenate([fields[u][2]["p"][np.isfinite(fields[u][2]["p"])]
+                           for _, u in present])
+    lo, hi = float(np.percentile(allp, 0.5)), float(np.percentile(allp, 99.5))
+    hi = hi if hi > 0 else 1.0
+    if lo < 0:
+        norm, cmap = TwoSlopeNorm(vmin=lo, vcenter=0.0, vmax=hi), "RdBu_r"
+    else:
+        norm, cmap = plt.Normalize(0.0, hi), "Reds"
+    us_max = max(k for k, _ in present)
+    im = None
+    first = True
+    for k, u in zip(keys, slips):
+        ax = axes[keys.index(k)]
+        if u is None:
+            _empty_panel(ax, k, "fluid")
+            continue
+        xs, zs, g = fields[u]
+        zfield = 0.5 * (zs[-1] - zs[0]) / d
+        zlim = min(zfield, max(2.5 * R + 1, 1.15 * (R + 1) * us_max + 1))
+        xlim = min(0.5 * (xs[-1] - xs[0]) / d, 2.5 * R + 1)
+        im = ax.pcolormesh(edges(xs) / d, edges(zs) / d, np.ma.masked_invalid(g["p"]),
+                           cmap=cmap, norm=norm, shading="flat", rasterized=True)
+        z0 = u / fl.gamma0  # zero velocity of the undisturbed flow, = (R+1) u*_s d
+        zmax = min(0.98 * zs[-1], max(5 * a, abs(z0) + 2 * a))
+        n = int(math.floor(zmax / (a / 2) + 1e-9))
+        lines = pathlines(xs, zs, g["u"], g["w"], a, (a / 2) * np.arange(-n, n + 1))
+        for t, x, z in lines:
+            ax.plot(x / d, z / d, "k-", lw=0.4)
+            dots = np.abs(t / 0.05 - np.round(t / 0.05)) < 1e-6
+            ax.plot(x[dots] / d, z[dots] / d, "k.", ms=1.2)
+        ax.add_patch(Circle((0, 0), R / 2, color="0.6", zorder=3))
+        if abs(z0 / d) < zlim:
+            ax.axhline(z0 / d, color="m", lw=0.8)
+        ax.set_xlim(-xlim, xlim)
+        ax.set_ylim(-zlim, zlim)
+        ax.set_aspect("equal")
+        ax.set_title(r"$u^*_\mathrm{s}=%g$" % k, fontsize=8)
+        ax.set_xlabel(r"$x/d$")
+        if first:
+            ax.set_ylabel(r"$z/d$")
+            _row_label(ax, label)
+            first = False
+    cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02,
+                      extend="both" if lo < 0 else "max")
+    cb.set_label(r"$P$ (Pa)")
+    ctx.note("fig9: fluid row R = %.3g, lengths in d = %g m (fluid.csv), pathlines "
+             "integrated here from fluid_field_<u>.csv (seeds every d_i/4 on the upstream "
+             "edge x = %+.3g d)" % (R, d, xs[0] / d))
 
 
 # ---------------------------------------------------------------- fig 11a
