@@ -235,6 +235,19 @@ def row_norm(vals, mode):
     return plt.Normalize(0.0, vmax), "viridis", "max"
 
 
+def label_two_slope(cb, norm):
+    """Ticks on both halves of a colour bar with an asymmetric TwoSlopeNorm
+    (matplotlib labels only one of them)."""
+    if not isinstance(norm, TwoSlopeNorm):
+        return
+    from matplotlib.ticker import MaxNLocator
+    lo, hi = norm.vmin, norm.vmax
+    t = [v for v in MaxNLocator(6).tick_values(lo, hi) if lo <= v <= hi and v != 0]
+    neg = [v for v in t if v < 0] or [v for v in MaxNLocator(2).tick_values(lo, 0) if lo <= v < 0]
+    pos = [v for v in t if v > 0]
+    cb.set_ticks(neg + [0.0] + pos)
+
+
 def sphere_rows(ctx, rows, column_titles, stem, first_letter="a", footer=None):
     """Rows of sphere maps (one colour scale per row), panels lettered
     row by row (empty panels get no letter)."""
@@ -273,6 +286,7 @@ def sphere_rows(ctx, rows, column_titles, stem, first_letter="a", footer=None):
             axes[r][0].text(-1.25, 0, row.name, rotation=90, ha="right", va="center",
                             fontsize=7.5)
         cb = fig.colorbar(pc, ax=list(axes[r]), shrink=0.85, pad=0.02, extend=extend)
+        label_two_slope(cb, norm)
         cb.set_label(row.label + " (Pa)")
     fig.text(0.02, 0.01, footer or r"view from $-y$: $x$ right, $z$ up", fontsize=6.5)
     ctx.save(fig, stem)
@@ -442,13 +456,6 @@ def _empty_panel(ax, us, what):
     ax.set_title(r"$u^*_\mathrm{s}=%g$" % us, fontsize=8, color="0.5")
 
 
-def _row_label(ax, text):
-    if text:
-        ax.annotate(text, xy=(0, 0.5), xycoords="axes fraction", xytext=(-28, 0),
-                    textcoords="offset points", rotation=90, ha="right", va="center",
-                    fontsize=8)
-
-
 def _granular_field_row(ctx, fig, axes, cases, keys, label):
     present = [c for c in cases if c is not None]
     grids = {id(c): field_grid(c) for c in present}
@@ -496,9 +503,10 @@ def _granular_field_row(ctx, fig, axes, cases, keys, label):
         ax.set_title(r"$u^*_\mathrm{s}=%g$" % c.slip_scaled, fontsize=8)
         ax.set_xlabel(r"$x/d$")
         if first:
-            ax.set_ylabel(r"$z/d$")
-            _row_label(ax, label)
+            ax.set_ylabel(r"$z/d$" if not label else label + "\n" + r"$z/d$")
             first = False
+        else:
+            ax.tick_params(labelleft=False)
         # Inset: packing fraction near the intruder, phi = 0.3 contour white.
         ins = ax.inset_axes([0.6, 0.02, 0.38, 0.3])
         ext = 1.2 * R
@@ -565,11 +573,13 @@ def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
         ax.set_title(r"$u^*_\mathrm{s}=%g$" % k, fontsize=8)
         ax.set_xlabel(r"$x/d$")
         if first:
-            ax.set_ylabel(r"$z/d$")
-            _row_label(ax, label)
+            ax.set_ylabel(r"$z/d$" if not label else label + "\n" + r"$z/d$")
             first = False
+        else:
+            ax.tick_params(labelleft=False)
     cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02,
                       extend="both" if lo < 0 else "max")
+    label_two_slope(cb, norm)
     cb.set_label(r"$P$ (Pa)")
     ctx.note("fig9: fluid row R = %.3g, lengths in d = %g m (fluid.csv), pathlines "
              "integrated here from fluid_field_<u>.csv (seeds every d_i/4 on the upstream "
