@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/box.hpp"
+#include "core/threads.hpp"
 #include "core/particles.hpp"
 
 namespace granlift::control {
@@ -19,16 +20,29 @@ struct StreamwiseController {
   Vec3 centre;                 // intruder centre
 
   void apply(Particles& p, const Box& box) const {
+    drive(p.size(), box, p.kind.data(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(),
+          p.fx.data());
+  }
+
+ private:
+  // Raw restrict pointers and a select instead of branches: the loop vectorises.
+  void drive(std::size_t n, const Box& box, const std::uint8_t* __restrict kind,
+             const double* __restrict x, const double* __restrict y, const double* __restrict z,
+             const double* __restrict vx, double* __restrict fx) const {
     const double r2 = exclusion_radius * exclusion_radius;
-    const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n > 4096)
+    const double Lx = box.length(0), Ly = box.length(1);
+    const bool px = box.periodic[0], py = box.periodic[1];
+    const double cx = centre.x, cy = centre.y, cz = centre.z;
+    const double k = gain, g = shear_rate, u0 = offset_velocity;
+#pragma omp parallel for simd schedule(static) num_threads(threads_for(n))
     for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] != static_cast<std::uint8_t>(Kind::Bed)) continue;
-      const double dx = box.minimum_image(p.x[i] - centre.x, 0);
-      const double dy = box.minimum_image(p.y[i] - centre.y, 1);
-      const double dz = p.z[i] - centre.z;
-      if (dx * dx + dy * dy + dz * dz <= r2) continue;
-      p.fx[i] += gain * (shear_rate * p.z[i] + offset_velocity - p.vx[i]);
+      const double dx = Box::minimum_image(x[i] - cx, Lx, px);
+      const double dy = Box::minimum_image(y[i] - cy, Ly, py);
+      const double dz = z[i] - cz;
+      const bool driven =
+          kind[i] == static_cast<std::uint8_t>(Kind::Bed) && dx * dx + dy * dy + dz * dz > r2;
+      const double f = fx[i] + k * (g * z[i] + u0 - vx[i]);
+      fx[i] = driven ? f : fx[i];
     }
   }
 };

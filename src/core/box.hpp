@@ -18,9 +18,11 @@ struct Box {
   // Valid for |d| < 1.5 L, which holds because positions are re-wrapped at
   // every neighbour-list build.
   double minimum_image(double d, int axis) const {
-    if (!periodic[axis]) return d;
-    const double L = length(axis);
-    return d - L * std::nearbyint(d / L);
+    return minimum_image(d, length(axis), periodic[axis]);
+  }
+  // The same with the axis' length and periodicity given (hot loops hoist them).
+  static double minimum_image(double d, double L, bool is_periodic) {
+    return is_periodic ? d - L * std::nearbyint(d / L) : d;
   }
 
   // Maps a coordinate into [lo, hi) along a periodic axis.

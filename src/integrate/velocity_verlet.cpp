@@ -5,44 +5,49 @@
 namespace granlift::integrate {
 
 namespace {
-inline void kick(Particles& p, std::size_t i, double half) {
-  const std::uint8_t d = p.dof[i];
-  if (d == kDofAll) {
-    const double a = half / p.mass[i];
-    p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
-    const double b = half / p.inertia[i];
-    p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
-    return;
+// Half kick of the integrated degrees of freedom (and, with drift, the
+// position update); prescribed ones keep their velocity. Raw restrict
+// pointers and selects instead of branches, so that the loop vectorises.
+void kick_and_drift(std::size_t n, int threads, double half, double dt, bool drift,
+                    const std::uint8_t* __restrict dof, const double* __restrict mass,
+                    const double* __restrict inertia, double* __restrict vx,
+                    double* __restrict vy, double* __restrict vz, double* __restrict wx,
+                    double* __restrict wy, double* __restrict wz, const double* __restrict fx,
+                    const double* __restrict fy, const double* __restrict fz,
+                    const double* __restrict tx, const double* __restrict ty,
+                    const double* __restrict tz, double* __restrict x, double* __restrict y,
+                    double* __restrict z) {
+#pragma omp parallel for simd schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned d = dof[i];
+    const double a = half / mass[i];
+    const double b = half / inertia[i];
+    const double ux = (d & kDofTx) ? vx[i] + a * fx[i] : vx[i];
+    const double uy = (d & kDofTy) ? vy[i] + a * fy[i] : vy[i];
+    const double uz = (d & kDofTz) ? vz[i] + a * fz[i] : vz[i];
+    vx[i] = ux; vy[i] = uy; vz[i] = uz;
+    wx[i] = (d & kDofRx) ? wx[i] + b * tx[i] : wx[i];
+    wy[i] = (d & kDofRy) ? wy[i] + b * ty[i] : wy[i];
+    wz[i] = (d & kDofRz) ? wz[i] + b * tz[i] : wz[i];
+    if (drift) {
+      x[i] += dt * ux;
+      y[i] += dt * uy;
+      z[i] += dt * uz;
+    }
   }
-  if (d == kDofNone) return;
-  const double a = half / p.mass[i];
-  const double b = half / p.inertia[i];
-  if (d & kDofTx) p.vx[i] += a * p.fx[i];
-  if (d & kDofTy) p.vy[i] += a * p.fy[i];
-  if (d & kDofTz) p.vz[i] += a * p.fz[i];
-  if (d & kDofRx) p.wx[i] += b * p.tx[i];
-  if (d & kDofRy) p.wy[i] += b * p.ty[i];
-  if (d & kDofRz) p.wz[i] += b * p.tz[i];
+}
+
+void step_half(Particles& p, double dt, bool drift) {
+  const std::size_t n = p.size();
+  kick_and_drift(n, threads_for(n), 0.5 * dt, dt, drift, p.dof.data(), p.mass.data(),
+                 p.inertia.data(), p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(),
+                 p.wy.data(), p.wz.data(), p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(),
+                 p.ty.data(), p.tz.data(), p.x.data(), p.y.data(), p.z.data());
 }
 }  // namespace
 
-void initial_integrate(Particles& p, double dt) {
-  const std::size_t n = p.size();
-  const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static) num_threads(threads_for(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    kick(p, i, half);
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-    p.z[i] += dt * p.vz[i];
-  }
-}
+void initial_integrate(Particles& p, double dt) { step_half(p, dt, true); }
 
-void final_integrate(Particles& p, double dt) {
-  const std::size_t n = p.size();
-  const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static) num_threads(threads_for(n))
-  for (std::size_t i = 0; i < n; ++i) kick(p, i, half);
-}
+void final_integrate(Particles& p, double dt) { step_half(p, dt, false); }
 
 }  // namespace granlift::integrate
