@@ -1,5 +1,6 @@
 """Drag figures: 6 (C_D vs Re_i) and 7 (lift-to-drag ratio)."""
 import numpy as np
+import matplotlib.pyplot as plt
 
 from . import style
 from .analysis import drag_coefficient, ratio_with_error, reynolds, viscosity
@@ -23,9 +24,13 @@ def _ordered(sets):
 @figure("fig6", "drag coefficient C_D vs Re_i with 8/Re and 24/Re")
 def fig6(ctx):
     sets = _drag_sets(ctx)
+    fl = ctx.study.fluid()
     if not sets:
-        raise Skip("no rows with a fixed non-rotating intruder, u_s > 0 and "
-                   "measure.drag.mean")
+        if fl is None or "drag" not in fl:
+            raise Skip("no rows with a fixed non-rotating intruder, u_s > 0 and "
+                       "measure.drag.mean")
+        ctx.note("fig6: no DEM drag rows (fixed, non-rotating, u_s > 0, measure.drag.mean); "
+                 "CFD points only")
     fig, ax = new_figure(height=2.8)
     allre = []
     for s in _ordered(sets):
@@ -38,7 +43,6 @@ def fig6(ctx):
         re = reynolds(r0.rho, r0.d_i, u, eta)
         allre.extend(re)
         errorbars(ax, re, cd, cde, col, mk, label=style.set_label(s.key))
-    fl = ctx.study.fluid()
     if fl is not None and "drag" in fl:
         base = ctx.study.base_set()
         # fluid.csv is the analogue of the base case; without base-case rows
@@ -56,6 +60,9 @@ def fig6(ctx):
     else:
         ctx.note("fig6: no CFD points (no fluid/fluid.csv with a drag column)")
     allre = np.array([x for x in allre if np.isfinite(x) and x > 0])
+    if allre.size == 0:
+        plt.close(fig)
+        raise Skip("no DEM drag rows and no CFD drag at u_s > 0")
     lo, hi = allre.min() / 2, allre.max() * 2
     grid = np.geomspace(lo, hi, 50)
     ax.plot(grid, 24 / grid, color="0.25", lw=0.9, ls="-", label=r"$24/Re_\mathrm{i}$",

@@ -1,10 +1,14 @@
-"""Figures comparing granular lift with fluid lift: 11c."""
+"""Figures comparing granular with fluid lift: 11c (lift curves), and the
+fluid-analogue sphere maps 11b (leading hemisphere) and 15 ((P > 0, tau = 0))."""
 import numpy as np
+import matplotlib.pyplot as plt
 
 from . import style
 from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, new_figure, outside_legend,
                      theory_curves, top_scaled_axis)
+from . import figs_micro as fm
 from .figs_lift import main_set_or_skip
+from .fluid_data import fluid_surfaces_or_reason
 from .registry import Skip, figure
 
 
@@ -57,3 +61,109 @@ def fig11c(ctx):
     top_scaled_axis(ax, s.first.velocity_scale)
     outside_legend(ax, title=None)
     ctx.save(fig, "fig11c_modified_lift")
+
+
+# ---------------------------------------------------------------- 11b, 15
+# Sphere maps of the fluid analogue (DIR/fluid/fluid_surface_<u>.csv), drawn
+# with the machinery of the granular maps (figs_micro).
+
+def _fluid_or_skip(ctx):
+    fl, why = fluid_surfaces_or_reason(ctx)
+    if fl is None:
+        raise Skip(why)
+    return fl
+
+
+def _lift_check(ctx, name, fl, pairs, col):
+    """Note how the lifts integrated from the maps compare with fluid.csv's
+    (pairs of (u_s, map lift))."""
+    diffs = [(abs(v - fl.row(u, col)), u) for u, v in pairs if np.isfinite(fl.row(u, col))]
+    if diffs:
+        d, u = max(diffs)
+        ctx.note("%s: lift integrated from the map(s) vs fluid.csv %s: largest difference "
+                 "%.2g N (u_s = %g m/s)" % (name, col, d, u))
+
+
+@figure("fig11b", "fluid pressure on the leading hemisphere, normal/tangential stress "
+                  "arrows in y = 0 (u*_s = 5)")
+def fig11b(ctx):
+    fl = _fluid_or_skip(ctx)
+    slips = fl.slips()
+    u = min(slips, key=lambda v: (abs(fl.slip_scaled(v) - 5.0), -v))
+    us = fl.slip_scaled(u)
+    if abs(us - 5.0) > 1e-6:
+        ctx.note("fig11b: drawn at u*_s = %g (no fluid u*_s = 5 surface map)" % us)
+    s = fl.surface(u)
+    nt, nph = fm.grid_of(s)
+    lead = s["nx"].reshape(nt, nph) > 0
+    P = fm.mirrored(s, "pressure")
+    norm, cmap, extend = fm.row_norm(P[lead], "signed")
+    style.apply()
+    fig, ax = plt.subplots(figsize=(style.SINGLE_COL, 0.95 * style.SINGLE_COL))
+    pc = fm.sphere_view(ax, s, "pressure", norm, cmap, mask=lead)
+    # Tractions of the band next to y = 0 (mirror-averaged: at y = 0),
+    # leading half, at the rim of the view (the y = 0 great circle).
+    th_c = 0.5 * (fm.band_edges(s)[:-1] + fm.band_edges(s)[1:])
+    j = int(np.argmin(np.where(th_c > np.pi / 2, th_c, np.inf)))
+    ph = 2 * np.pi * (np.arange(nph) + 0.5) / nph
+    k = np.sin(ph) > 0
+    X, Z = np.sin(ph[k]), np.cos(ph[k])
+    Pj = P[j, k]
+    tx, tz = fm.mirrored(s, "shear_x")[j, k], fm.mirrored(s, "shear_z")[j, k]
+    nmag = np.abs(Pj)
+    top = max(float(nmag.max()), float(np.hypot(tx, tz).max()), 1e-300)
+    scale = top / 0.6  # Pa per unit radius
+    comp = Pj >= 0
+    q = ax.quiver(X[comp], Z[comp], -Pj[comp] * X[comp], -Pj[comp] * Z[comp], color="#c0001a",
+                  angles="xy", scale_units="xy", scale=scale, pivot="tip", width=0.007,
+                  zorder=5)
+    if (~comp).any():
+        ax.quiver(X[~comp], Z[~comp], -Pj[~comp] * X[~comp], -Pj[~comp] * Z[~comp],
+                  color="#c0001a", angles="xy", scale_units="xy", scale=scale, pivot="tail",
+                  width=0.007, zorder=5)
+    ax.quiver(X, Z, tx, tz, color="k", angles="xy", scale_units="xy", scale=scale,
+              pivot="tail", width=0.007, zorder=6)
+    ref = float("%.1g" % (0.5 * top))
+    ax.quiverkey(q, 0.16, 0.06, ref, "%g Pa" % ref, labelpos="E", coordinates="axes",
+                 fontproperties={"size": 7})
+    ax.plot([], [], color="#c0001a", lw=1.2, label=r"normal, $-P\,\mathbf{n}$")
+    ax.plot([], [], color="k", lw=1.2, label=r"tangential, $\tau$")
+    ax.legend(loc="upper left", fontsize=7, handlelength=1.2, borderaxespad=0.1)
+    ax.set_xlim(-1.08, 1.8)
+    ax.set_ylim(-1.7, 1.7)
+    ax.set_title(r"(b) fluid, leading hemisphere, $u^*_\mathrm{s}=%g$" % us, fontsize=8)
+    cb = fig.colorbar(pc, ax=ax, shrink=0.75, pad=0.02, extend=extend)
+    fm.label_two_slope(cb, norm)
+    cb.set_label(r"$P$ (Pa)")
+    fig.text(0.02, 0.01, r"view from $-y$ ($x$ right, $z$ up); trailing half (grey) left out; "
+             r"arrows: traction in $y=0$", fontsize=6)
+    A = s["area"]
+    m = s["nx"] > 0
+    _lift_check(ctx, "fig11b", fl, [(u, float(np.sum(s["sigma_z"][m] * A[m])))],
+                "lift_leading_hemisphere")
+    ctx.save(fig, "fig11b_fluid_leading_hemisphere")
+
+
+@figure("fig15", "fluid sigma_z with P > 0 and tau = 0 (second modification) vs u*_s")
+def fig15(ctx):
+    fl = _fluid_or_skip(ctx)
+    slips = fl.slips()
+    if len(slips) > fm.MAX_COLUMNS:
+        idx = np.unique(np.round(np.linspace(0, len(slips) - 1, fm.MAX_COLUMNS)).astype(int))
+        ctx.note("fig15: %d slips available, %d shown" % (len(slips), len(idx)))
+        slips = [slips[i] for i in idx]
+    surfs, notes, pairs = [], [], []
+    for u in slips:
+        s = fl.surface(u)
+        # Only P > 0 (P absolute, P0 included) pushes, and no shear: the
+        # stress of a medium that cannot pull, with tau set to zero.
+        s["sigma_z_pp"] = np.where(s["pressure"] > 0, s["P_z"], 0.0)
+        lift = float(np.sum(s["sigma_z_pp"] * s["area"]))
+        pairs.append((u, lift))
+        surfs.append(s)
+        notes.append(r"$F_\mathrm{L}=%.3g$ N" % lift)
+    _lift_check(ctx, "fig15", fl, pairs, "lift_positive_pressure")
+    titles = [r"$u^*_\mathrm{s}=%g$" % fl.slip_scaled(u) for u in slips]
+    row = fm.MapRow(surfs, "sigma_z_pp", r"$\sigma_z$ $(P>0,\,\tau=0)$", "div",
+                    "fluid (CFD)", notes=notes)
+    fm.sphere_rows(ctx, [row], titles, "fig15_fluid_sigma_z_positive_pressure")
