@@ -164,7 +164,8 @@ def _bilinear(xs, zs, g, x, z):
     """g (nz x nx, nan -> 0) at points (x, z); nan outside the grid."""
     hx, hz = xs[1] - xs[0], zs[1] - zs[0]
     fx, fz = (x - xs[0]) / hx, (z - zs[0]) / hz
-    inside = (fx >= 0) & (fx <= len(xs) - 1) & (fz >= 0) & (fz <= len(zs) - 1)
+    eps = 1e-6  # the grid's own end points, whatever the rounding
+    inside = (fx >= -eps) & (fx <= len(xs) - 1 + eps) & (fz >= -eps) & (fz <= len(zs) - 1 + eps)
     fx, fz = np.where(inside, fx, 0.0), np.where(inside, fz, 0.0)
     i = np.clip(np.floor(fx).astype(int), 0, len(xs) - 2)
     j = np.clip(np.floor(fz).astype(int), 0, len(zs) - 2)

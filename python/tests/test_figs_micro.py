@@ -66,6 +66,57 @@ def write_case(root, name, us, rotation="none", omega=0.0, R=2.0, d=0.005):
                 '</Collection>\n</VTKFile>\n')
 
 
+def write_fluid(root, slips=(0.0, 0.1, 0.5), nt=8, nph=16, table=True):
+    """DIR/fluid as granlift fluid writes it (docs/fluid.md): fluid.csv with
+    its units line, fluid_surface_<u>.csv on uniform-theta cells of the full
+    sphere and fluid_field_<u>.csv on a regular y = 0 grid (|x|, |z| <= 10a,
+    points inside the sphere left out). R = 3 (a = 7.5 mm, d = 5 mm)."""
+    d = os.path.join(root, "fluid")
+    os.makedirs(d, exist_ok=True)
+    a, g, P0, dd = 0.0075, 5.0, 1000.0, 0.005
+    rows = []
+    for u in slips:
+        cells = []
+        for j in range(nt):
+            t0, t1 = math.pi * j / nt, math.pi * (j + 1) / nt
+            th = 0.5 * (t0 + t1)
+            for k in range(nph):
+                ph = 2 * math.pi * (k + 0.5) / nph
+                nx, ny, nz = math.sin(th) * math.sin(ph), math.cos(th), math.sin(th) * math.cos(ph)
+                area = a * a * (math.cos(t0) - math.cos(t1)) * 2 * math.pi / nph
+                P = P0 + 8000 * (u / 0.5) * nx * 1.6 + 300 * nx * nz   # negative behind
+                sx, sz = -1500 * u / 0.1 * (1 - nx * nx), 400 * nx * nz
+                cells.append((th, ph, nx, ny, nz, area, P, sx, 0.0, sz, -P * nz, sz, -P * nz + sz))
+        with open(os.path.join(d, "fluid_surface_%g.csv" % u), "w") as f:
+            f.write(SURF_COLS + "\n")
+            for c in cells:
+                f.write(",".join("%.10g" % v for v in c) + "\n")
+        lift = sum(c[12] * c[5] for c in cells)
+        lead = sum(c[12] * c[5] for c in cells if c[2] > 0)
+        pos = sum((c[10] if c[6] > 0 else 0.0) * c[5] for c in cells)
+        rows.append((u, u / (g * (2 * a + dd)), lift, -6 * math.pi * 77.65 * a * u, 0.002, lead, pos))
+        with open(os.path.join(d, "fluid_field_%g.csv" % u), "w") as f:
+            f.write("x,z,u,w,p\n")
+            n = 40
+            for iz in range(-n, n + 1):
+                for ix in range(-n, n + 1):
+                    x, z = 10 * a * ix / n, 10 * a * iz / n
+                    r2 = x * x + z * z
+                    if r2 < a * a:
+                        continue
+                    damp = 1 - a * a / r2
+                    f.write("%.8g,%.8g,%.8g,%.8g,%.8g\n" % (
+                        x, z, (g * z - u) * damp, 0.0, P0 + 3000 * (u / 0.5) * x * a / r2))
+    if table:
+        with open(os.path.join(d, "fluid.csv"), "w") as f:
+            f.write("# granlift fluid test: units ...; rho_f=1450 kg/m3 eta=77.65 Pa s a=0.0075 m "
+                    "gamma0=5 1/s P0=1000 Pa wall=no-slip grid=coarse outer_radius=200a\n")
+            f.write("slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
+                    "lift_positive_pressure\n")
+            for r in rows:
+                f.write(",".join("%.10g" % v for v in r) + "\n")
+
+
 def write_vtp(path, a, d):
     """The layout of io/vtk.cpp write_particles_vtp (points, radius, kind)."""
     pts = [(0.0, 0.0, 0.0)] + [(x * d, 0.001 * (x % 3), z * d) for x in range(-4, 5)
@@ -151,6 +202,111 @@ class MicroFigures(unittest.TestCase):
         a = fm.read_vtp_particles(os.path.join(c.path, "snapshots", "snap_000000.vtp"))
         self.assertEqual(a["points"].shape, (19, 3))
         self.assertEqual(int(a["kind"][0]), 2)
+
+
+@unittest.skipUnless(HAVE, "numpy/matplotlib missing")
+class FluidFigures(unittest.TestCase):
+    """Fluid rows of figs 9, 10, 13, 14 and figs 11b, 15 (DIR/fluid)."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="granlift_fluidmap_")
+        self.ctx = Ctx(self.tmp, os.path.join(self.tmp, "figs"))
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_granular_and_fluid_rows_render(self):
+        from granlift_figures import figs_micro as fm, figs_fluid as ff
+        for us in (0.0, 1.0, 2.0):
+            write_case(self.tmp, "u%g" % us, us)
+        write_fluid(self.tmp, slips=(0.0, 0.1, 0.5))   # u*_s = 0, 1, 5
+        for f in (fm.fig9, fm.fig10, fm.fig13, fm.fig14, ff.fig11b, ff.fig15):
+            f(self.ctx)
+        self.assertEqual([os.path.basename(p) for p in self.ctx.written],
+                         ["fig9_flow_field.png", "fig10_surface_pressure.png",
+                          "fig13_surface_sigma_z.png", "fig14_surface_tau_z_P_z.png",
+                          "fig11b_fluid_leading_hemisphere.png",
+                          "fig15_fluid_sigma_z_positive_pressure.png"])
+        for p in self.ctx.written:
+            self.assertGreater(os.path.getsize(p), 5000, p)
+        text = "\n".join(self.ctx.notes)
+        self.assertIn("fig10: granular R = 2, fluid R = 3", text)
+        self.assertIn("fig9: fluid row R = 3", text)
+        # The maps add up to the table's modified lifts (written consistently).
+        for col in ("lift_leading_hemisphere", "lift_positive_pressure"):
+            m = [n for n in self.ctx.notes if col in n]
+            self.assertTrue(m, text)
+            self.assertRegex(m[0], r"largest difference (\d\.?\d*e-1\d|0) N")
+
+    def test_columns_matched_by_slip(self):
+        from granlift_figures import figs_micro as fm
+        for us in (0.0, 1.0, 2.0):
+            write_case(self.tmp, "u%g" % us, us)
+        write_fluid(self.tmp, slips=(0.0, 0.1, 0.5))
+        keys, g, fl, f = fm.granular_and_fluid(self.ctx, "fig10")
+        self.assertEqual(keys, [0.0, 1.0, 2.0, 5.0])
+        self.assertEqual(sorted(g), [0.0, 1.0, 2.0])
+        self.assertEqual(f, {0.0: 0.0, 1.0: 0.1, 5.0: 0.5})
+
+    def test_fluid_only_rows(self):
+        from granlift_figures import figs_micro as fm
+        write_fluid(self.tmp, slips=(0.0, 0.5))
+        for f in (fm.fig9, fm.fig10, fm.fig13, fm.fig14):
+            f(self.ctx)
+        self.assertEqual(len(self.ctx.written), 4)
+        self.assertTrue(any("fig10: fluid (CFD) rows only" in n for n in self.ctx.notes))
+
+    def test_skips_name_the_missing_files(self):
+        from granlift_figures import figs_micro as fm, figs_fluid as ff
+        from granlift_figures.registry import Skip
+        for f in (ff.fig11b, ff.fig15):
+            with self.assertRaisesRegex(Skip, r"no fluid/ directory \(granlift fluid"):
+                f(self.ctx)
+        with self.assertRaisesRegex(Skip, r"surface\.csv.*; and no fluid/ directory"):
+            fm.fig10(self.ctx)
+        os.makedirs(os.path.join(self.tmp, "fluid"))
+        with open(os.path.join(self.tmp, "fluid", "fluid.csv"), "w") as fh:
+            fh.write("slip_velocity,lift\n0.1,-0.02\n")
+        for f in (ff.fig11b, ff.fig15, fm.fig13):
+            with self.assertRaisesRegex(Skip, r"no fluid/fluid_surface_<u>\.csv"):
+                f(self.ctx)
+        with self.assertRaisesRegex(Skip, r"no fluid/fluid_field_<u>\.csv"):
+            fm.fig9(self.ctx)
+        # Granular cases but no fluid: drawn, with a note.
+        write_case(self.tmp, "u1", 1.0)
+        fm.fig10(self.ctx)
+        self.assertTrue(any("fig10: no fluid (CFD) rows" in n for n in self.ctx.notes))
+
+    def test_fluid_set_reads_units_line_and_grid(self):
+        import numpy as np
+        from granlift_figures.fluid_data import FluidSet
+        from granlift_figures import figs_micro as fm
+        write_fluid(self.tmp, slips=(0.0, 0.1), nt=8, nph=16)
+        fl = FluidSet(os.path.join(self.tmp, "fluid"))
+        self.assertAlmostEqual(fl.a, 0.0075)
+        self.assertAlmostEqual(fl.d, 0.005)
+        self.assertAlmostEqual(fl.size_ratio, 3.0)
+        self.assertEqual(fl.slips(), [0.0, 0.1])
+        self.assertAlmostEqual(fl.slip_scaled(0.1), 1.0)
+        s = fl.surface(0.1)
+        # Uniform-theta cells: the band edges come back from the areas.
+        np.testing.assert_allclose(fm.band_edges(s), np.pi * np.arange(9) / 8, atol=1e-7)
+        xs, zs, g = fl.field(0.1)
+        self.assertEqual(g["u"].shape, (81, 81))
+        self.assertTrue(np.isnan(g["u"][40, 40]))  # inside the sphere
+
+    def test_pathlines_uniform_flow(self):
+        import numpy as np
+        from granlift_figures.fluid_data import pathlines
+        xs = zs = np.linspace(-1, 1, 21)
+        U, W = np.full((21, 21), 0.5), np.zeros((21, 21))
+        U[10, 10] = np.nan  # a point "inside the sphere" is taken as at rest
+        lines = pathlines(xs, zs, U, W, 0.01, [0.5, -0.5], t_max=10)
+        self.assertEqual(len(lines), 2)
+        t, x, z = lines[0]
+        np.testing.assert_allclose(x, -1 + 0.5 * t, atol=1e-5)
+        np.testing.assert_allclose(z, 0.5)
+        self.assertLess(t[-1], 4.01)  # left the grid at x = 1 after 4 s
 
 
 if __name__ == "__main__":

@@ -21,9 +21,11 @@ sys.path.insert(0, PYDIR)
 import synth  # noqa: E402
 
 FIGURES = ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig11c", "fig12a", "figA1"]
-# Microstructure figures (figs_micro; tested in test_figs_micro.py): drawn from
-# per-case surface/field files, which these synthetic studies do not have.
-MICRO = ["fig9", "fig10", "fig11a", "fig12bg", "fig13", "fig14"]
+# Microstructure figures (figs_micro, and the fluid maps 11b and 15 of
+# figs_fluid; tested in test_figs_micro.py): drawn from per-case surface/field
+# files and DIR/fluid/fluid_surface_<u>.csv, which these synthetic studies do
+# not have.
+MICRO = ["fig9", "fig10", "fig11a", "fig11b", "fig12bg", "fig13", "fig14", "fig15"]
 
 
 def _has_plotting(py):
@@ -156,6 +158,25 @@ class PartialAndBadInput(unittest.TestCase):
         self.assertIn("fig2: fluid theory curves omitted", p.stdout)
         # Figure 11c has nothing to compare with: skipped, not failed.
         self.assertRegex(p.stdout, r"(?m)^fig11c: skipped, no fluid lift")
+
+    def test_cfd_points_without_dem_drag(self):
+        """fig6 draws the CFD drag alone when the table has no drag; fig2 and
+        fig6 say CFD in their legends only when fluid.csv is there."""
+        d = os.path.join(self.tmp, "nodrag")
+        b = synth.Builder()
+        for u in (0.0, 0.05, 0.1, 0.2, 0.3):
+            b.add("u%g" % u, flow__slip_velocity=u)
+        for row in b.rows:
+            del row["measure.drag.mean"], row["measure.drag.sem"]
+        b.write(d)
+        synth.write_fluid(d)
+        p = run_script(d, "--format", "png", "--only", "fig2,fig6")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"(?m)^fig6: wrote .*fig6_drag_coefficient\.png$")
+        self.assertIn("fig6: no DEM drag rows", p.stdout)
+        self.assertIn("fig6: CFD points use rho, d_i and eta of the base case", p.stdout)
+        self.assertNotIn("fig2: no CFD points", p.stdout)
+        check_png(self, os.path.join(d, "figures", "fig6_drag_coefficient.png"))
 
     def test_other_flow_than_base_case(self):
         d = os.path.join(self.tmp, "r1")

@@ -204,9 +204,10 @@ TEST(FiguresCommand, RendersEveryFigureAsPngAndPdf) {
     EXPECT_EQ(pdf, 1) << name;
   }
   // The nine results-table figures are drawn; the microstructure figures
-  // (9-14) need per-case surface/field files this table lacks and are
+  // (9, 10, 11a, 12bg, 13, 14) and the fluid maps (11b, 15) need per-case
+  // surface/field files and fluid_surface_<u>.csv this study lacks and are
   // skipped (their rendering is tested in python/tests).
-  EXPECT_NE(r.out.find("9 written, 6 skipped, 0 failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("9 written, 8 skipped, 0 failed"), std::string::npos) << r.out;
 }
 
 TEST(FiguresCommand, EmptyTableSkipsWithReasonsAndExitsZero) {
