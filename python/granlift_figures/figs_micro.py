@@ -13,6 +13,10 @@ fig12bg  tau_z (b-d) and P_z (e-g) for omega*_0 = 0, +1, -1 (rotation cases)
 fig13    sigma_z on the intruder per u*_s (tex label "sigmaz")
 fig14    tau_z (top row, "sigmazt") and P_z (bottom row, "sigmazn") per u*_s
 
+Figures 9, 10, 13 and 14 add a fluid (CFD) row under each granular row when
+DIR/fluid has fluid_surface_<u>.csv / fluid_field_<u>.csv (fluid_data.py);
+columns are u*_s, granular and fluid matched by it (granular_and_fluid).
+
 Sphere maps are orthographic views from -y (x to the right, z up, as in the
 xz-plane figures: the leading side, facing the incoming bed for u_s > 0, is
 on the right). Each bin is drawn with the mean of itself and its mirror bin
