@@ -176,6 +176,30 @@ void ShearCell::build_bed_and_walls() {
         placed.push_back(s);
         radii.push_back(r);
       }
+      if (layer == 1) {
+        // Close the outer layer: wherever a disk a little smaller than the
+        // smallest bed particle still fits between its particles (checked on
+        // a lattice of spacing 0.05 d), add a wall particle there. Half-covered
+        // random layers leave holes a bed particle can pass through (seen
+        // once in a 4 s R = 1 run, and in LIGGGHTS from the same state);
+        // deterministic, so the random layers are as before.
+        const double r_fill = 0.5 * d * (1.0 - poly) - 0.05 * d;
+        const double h = 0.05 * d;
+        const int nx = static_cast<int>(std::ceil(Lx / h)), ny = static_cast<int>(std::ceil(Ly / h));
+        for (int a = 0; a < nx; ++a)
+          for (int b = 0; b < ny; ++b) {
+            const double x = -0.5 * Lx + (a + 0.5) * Lx / nx, y = -0.5 * Ly + (b + 0.5) * Ly / ny;
+            bool ok = true;
+            for (std::size_t q = 0; q < placed.size() && ok; ++q) {
+              const double dx = sim_.box.minimum_image(x - placed[q].x, 0);
+              const double dy = sim_.box.minimum_image(y - placed[q].y, 1);
+              ok = dx * dx + dy * dy >= (r_fill + radii[q]) * (r_fill + radii[q]);
+            }
+            if (!ok) continue;
+            placed.push_back({x, y, zc});
+            radii.push_back(r_fill);
+          }
+      }
       for (std::size_t q = 0; q < placed.size(); ++q) {
         const auto i = p.add(Kind::Wall, 0, radii[q], rho, {placed[q].x, placed[q].y, placed[q].z},
                              {g0 * side * h0 + u0, 0, 0}, {0, 0, 0}, kDofNone);
