@@ -176,6 +176,7 @@ void ShearCell::build_bed_and_walls() {
         placed.push_back(s);
         radii.push_back(r);
       }
+      const std::size_t n_random = placed.size();  // the fill below adds no wall inertia
       if (layer == 1) {
         // Close the outer layer: wherever a disk a little smaller than the
         // smallest bed particle still fits between its particles (checked on
@@ -203,7 +204,9 @@ void ShearCell::build_bed_and_walls() {
       for (std::size_t q = 0; q < placed.size(); ++q) {
         const auto i = p.add(Kind::Wall, 0, radii[q], rho, {placed[q].x, placed[q].y, placed[q].z},
                              {g0 * side * h0 + u0, 0, 0}, {0, 0, 0}, kDofNone);
-        if (side > 0) wall_mass += p.mass[i];
+        // The pressure-controlled wall's inertia is that of its random
+        // layers (the closing particles only block leaks).
+        if (side > 0 && q < n_random) wall_mass += p.mass[i];
         ++counts_.wall;
       }
     }
