@@ -494,23 +494,11 @@ def _granular_field_row(ctx, fig, axes, cases, keys, label):
                 ax.plot(p["x"][dots] / d, p["z"][dots] / d, "k.", ms=1.2)
         else:
             ctx.note("fig9: %s has no pathlines.csv" % c.name)
-        ax.add_patch(Circle((0, 0), R / 2, color="0.6", zorder=3))
-        z0 = (R + 1) * c.slip_scaled
-        if abs(z0) < zlim:
-            ax.axhline(z0, color="m", lw=0.8)
         if id(c) in ends:
             ax.add_patch(Circle((0, 0), c.exclusion * R, fill=False, ls="--", lw=0.8,
                                 color="orange", zorder=4))
-        ax.set_xlim(-xlim, xlim)
-        ax.set_ylim(-zlim, zlim)
-        ax.set_aspect("equal")
-        ax.set_title(r"$u^*_\mathrm{s}=%g$" % c.slip_scaled, fontsize=8)
-        ax.set_xlabel(r"$x/d$")
-        if first:
-            ax.set_ylabel(r"$z/d$" if not label else label + "\n" + r"$z/d$")
-            first = False
-        else:
-            ax.tick_params(labelleft=False)
+        first = _field_axes(ax, R, (R + 1) * c.slip_scaled, xlim, zlim, c.slip_scaled, label,
+                            first)
         # Inset: packing fraction near the intruder, phi = 0.3 contour white.
         ins = ax.inset_axes([0.6, 0.02, 0.38, 0.3])
         ext = 1.2 * R
@@ -529,6 +517,25 @@ def _granular_field_row(ctx, fig, axes, cases, keys, label):
         ins.set_yticks([])
     cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02)
     cb.set_label(r"$P$ (Pa)")
+
+
+def _field_axes(ax, R, z0, xlim, zlim, us, label, first):
+    """The common dress of a fig9 panel (lengths in d): the intruder, the
+    zero-velocity line z0 of the undisturbed flow, limits, title, and the z
+    label on the first panel of a row only. Returns `first` for the next panel."""
+    ax.add_patch(Circle((0, 0), R / 2, color="0.6", zorder=3))
+    if abs(z0) < zlim:
+        ax.axhline(z0, color="m", lw=0.8)
+    ax.set_xlim(-xlim, xlim)
+    ax.set_ylim(-zlim, zlim)
+    ax.set_aspect("equal")
+    ax.set_title(r"$u^*_\mathrm{s}=%g$" % us, fontsize=8)
+    ax.set_xlabel(r"$x/d$")
+    if first:
+        ax.set_ylabel(r"$z/d$" if not label else label + "\n" + r"$z/d$")
+        return False
+    ax.tick_params(labelleft=False)
+    return first
 
 
 def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
@@ -568,19 +575,7 @@ def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
             ax.plot(x / d, z / d, "k-", lw=0.4)
             dots = np.abs(t / 0.05 - np.round(t / 0.05)) < 1e-6
             ax.plot(x[dots] / d, z[dots] / d, "k.", ms=1.2)
-        ax.add_patch(Circle((0, 0), R / 2, color="0.6", zorder=3))
-        if abs(z0 / d) < zlim:
-            ax.axhline(z0 / d, color="m", lw=0.8)
-        ax.set_xlim(-xlim, xlim)
-        ax.set_ylim(-zlim, zlim)
-        ax.set_aspect("equal")
-        ax.set_title(r"$u^*_\mathrm{s}=%g$" % k, fontsize=8)
-        ax.set_xlabel(r"$x/d$")
-        if first:
-            ax.set_ylabel(r"$z/d$" if not label else label + "\n" + r"$z/d$")
-            first = False
-        else:
-            ax.tick_params(labelleft=False)
+        first = _field_axes(ax, R, z0 / d, xlim, zlim, k, label, first)
     cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02,
                       extend="both" if lo < 0 else "max")
     label_two_slope(cb, norm)
