@@ -178,7 +178,7 @@ void add_figures_command(CLI::App& app, CommandContext& ctx) {
       ->check(format_list_check())
       ->capture_default_str();
   cmd->add_option("--only", o->only,
-                  "comma-separated figure names (fig2,fig3,fig4,fig5,fig6,fig7,fig11c,fig12a,figA1)");
+                  "comma-separated figure names (fig2..fig7, fig9, fig10, fig11a, fig11b, fig11c, fig12a, fig12bg, fig13, fig14, fig15, figA1)");
   cmd->footer(
       "Python: $GRANLIFT_PYTHON or /usr/bin/python3 (needs python3-matplotlib, python3-numpy).\n"
       "Script: $GRANLIFT_PYTHON_DIR or the source tree's python/. See docs/figures.md.");
