@@ -2,24 +2,30 @@
 # granlift vs LIGGGHTS 3.8 on the same steady shearing state, side by side.
 #
 #   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
+#                     [--from R=RUNDIR ...]
 #
 # For each case (size ratio R of examples/paper-base.toml): granlift builds the
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
 # that exact state for LIGGGHTS (bench/out/R<R>/liggghts/{data.lmp,in.shear}:
 # same particles, sizes, Hertz/history contact model and material, time step,
 # skin, controller) and times `--repeats` x `--steps` steps at 1 and then 2
-# threads (one warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
+# threads (one warm-up); `--from R=RUNDIR` starts case R instead from the last
+# checkpoint of `granlift run ... --out RUNDIR` (a developed shearing state,
+# e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
 # and one JSON object per measurement (bench/out/results.jsonl).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cases="1 3"; steps=2000; warmup=2000; repeats=3
+declare -A from=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --cases) cases="$2"; shift 2;;
     --steps) steps="$2"; shift 2;;
     --warmup) warmup="$2"; shift 2;;
     --repeats) repeats="$2"; shift 2;;
-    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats)" >&2; exit 2;;
+    --from) [[ "$2" == *=* ]] || { echo "bench/run.sh: --from wants R=RUNDIR, got '$2'" >&2; exit 2; }
+            from["${2%%=*}"]="${2#*=}"; shift 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from)" >&2; exit 2;;
   esac
 done
 command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
@@ -34,8 +40,13 @@ peak_kb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$
 for R in $cases; do
   dir="$out/R$R"; mkdir -p "$dir"
   # One warm-up, then 1 and 2 threads one after the other on the same state.
+  if [ -n "${from[$R]:-}" ]; then
+    start=("${from[$R]}/case.resolved.toml" --from "${from[$R]}")
+  else
+    start=(examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup")
+  fi
   OMP_NUM_THREADS=2 /usr/bin/time -v -o "$dir/time-granlift.txt" ./build/granlift bench \
-    examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup" --steps "$steps" \
+    "${start[@]}" --steps "$steps" \
     --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" > "$dir/granlift.jsonl"
   python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" >> "$out/results.jsonl" <<'PY'
 import json, sys

@@ -96,7 +96,7 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
 
 void add_bench_command(CLI::App& app, CommandContext& ctx) {
   struct Opts {
-    std::string case_path, liggghts_dir;
+    std::string case_path, liggghts_dir, from;
     std::vector<std::string> sets;
     long warmup = 2000, steps = 2000;
     int repeats = 3;
@@ -115,19 +115,31 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                   "OMP_NUM_THREADS / all cores); one JSON line each")
       ->delimiter(',')
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--from", o->from,
+                  "start from the state in RUNDIR/checkpoint.bin (a `granlift run` of this very "
+                  "case, e.g. RUNDIR/case.resolved.toml) instead of building the cell and warming "
+                  "up: a fully developed shearing state; --warmup is then ignored");
   cmd->add_option("--liggghts-dir", o->liggghts_dir,
                   "write data.lmp and in.shear for LIGGGHTS (same state, same settings) here");
   cmd->callback([o, &ctx]() {
     io::CaseSpec c;
     try {
       c = io::load_case(o->case_path, o->sets);
-      // Phase 1 for the warm-up, walls settle at once, then fixed volume.
-      c.run.pressure_time = o->warmup * c.run.time_step;
-      c.run.settle_time = 20 * c.run.time_step;
-      c.run.measure_time =
-          (o->steps * o->repeats * std::max<std::size_t>(1, o->threads.size()) + 40) * c.run.time_step;
-      c.run.sample_interval = std::min(c.run.sample_interval, c.run.measure_time);  // not sampled here
-      io::validate_case(c);
+      if (!o->from.empty()) {
+        // The checkpoint belongs to the case as it was run: its phases stay
+        // (stepping on past its end is fine: the gap stays fixed).
+        if (!std::filesystem::exists(std::filesystem::path(o->from) / "checkpoint.bin"))
+          throw io::CaseError("--from: no checkpoint.bin in '" + o->from +
+                              "' (give the --out directory of a `granlift run` of this case)");
+      } else {
+        // Phase 1 for the warm-up, walls settle at once, then fixed volume.
+        c.run.pressure_time = o->warmup * c.run.time_step;
+        c.run.settle_time = 20 * c.run.time_step;
+        c.run.measure_time =
+            (o->steps * o->repeats * std::max<std::size_t>(1, o->threads.size()) + 40) * c.run.time_step;
+        c.run.sample_interval = std::min(c.run.sample_interval, c.run.measure_time);  // not sampled here
+        io::validate_case(c);
+      }
     } catch (const io::CaseError& e) {
       std::cerr << "granlift bench: " << e.what() << "\n";
       ctx.exit_code = 2;
@@ -135,9 +147,23 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     }
     cell::ShearCell cell(c);
     auto& sim = cell.sim();
-    sim.setup();
-    for (long k = 0; k < o->warmup + 40; ++k) cell.step();
+    if (o->from.empty()) {
+      sim.setup();
+      for (long k = 0; k < o->warmup + 40; ++k) cell.step();
+    } else {
+      std::vector<measure::Sample> samples;
+      try {
+        cell.read_checkpoint((std::filesystem::path(o->from) / "checkpoint.bin").string(), samples);
+      } catch (const std::exception& e) {
+        std::cerr << "granlift bench: --from " << o->from << ": " << e.what() << "\n";
+        ctx.exit_code = 2;
+        return;
+      }
+      std::cerr << fmt::format("granlift bench: from {} at t = {:.4f} s (phase {})\n", o->from,
+                               sim.time, cell.phase());
+    }
     if (!o->liggghts_dir.empty()) write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats);
+    const double start_time = sim.time;
     std::vector<int> counts = o->threads;
     if (counts.empty()) counts.push_back(omp_get_max_threads());
     for (int threads : counts) {
@@ -160,6 +186,8 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                           {"version", GRANLIFT_VERSION},
                           {"particles", sim.particles.size()},
                           {"steps", o->steps},
+                          {"start", o->from.empty() ? "warm-up" : "checkpoint " + o->from},
+                          {"start_time", start_time},
                           {"repeats", o->repeats},
                           {"threads", threads},
                           {"particle_steps_per_second", sorted[sorted.size() / 2]},

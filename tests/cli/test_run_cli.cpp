@@ -141,6 +141,31 @@ TEST(CollideCli, PrintsJsonAndRejectsBadFlags) {
   EXPECT_EQ(run("collide --d1 0.005 --density 2500"), 2);
 }
 
+TEST(BenchCli, StartsFromARunsCheckpointOfTheSameCaseOnly) {
+  const auto d = scratch("bench_from");
+  std::ofstream(d / "case.toml") << kTinyCase;
+  ASSERT_EQ(run("run " + (d / "case.toml").string() + " --quiet --out " + (d / "r").string()), 0);
+  ASSERT_TRUE(fs::exists(d / "r" / "checkpoint.bin"));
+  const auto r = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
+                                       (d / "r" / "case.resolved.toml").string() + " --from " +
+                                       (d / "r").string() + " --steps 5 --repeats 1 --threads 1");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["start"], "checkpoint " + (d / "r").string());
+  // The state is the run's last checkpoint, not a fresh cell at t = 0.
+  EXPECT_GT(j["start_time"].get<double>(), 0.0);
+  // Another case, or no checkpoint: refused, with the option named.
+  const auto other = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
+                                           (d / "case.toml").string() + " --set flow.shear_rate=7 --from " +
+                                           (d / "r").string() + " --steps 5");
+  EXPECT_EQ(other.rc, 2);
+  EXPECT_NE(other.out.find("different case"), std::string::npos) << other.out;
+  const auto none = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
+                                          (d / "case.toml").string() + " --from " + d.string());
+  EXPECT_EQ(none.rc, 2);
+  EXPECT_NE(none.out.find("--from"), std::string::npos) << none.out;
+}
+
 TEST(BenchCli, OneWarmUpThenOneJsonLinePerThreadCountAndTheLiggghtsState) {
   const auto d = scratch("bench");
   std::ofstream(d / "case.toml") << kTinyCase;
