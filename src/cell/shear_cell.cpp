@@ -424,10 +424,16 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
   std::string hs(n, '\0');
   f.read(hs.data(), static_cast<std::streamsize>(n));
   const auto h = nlohmann::json::parse(hs);
-  if (h["case"] != io::case_to_json(spec_))
+  // The measure phase may be lengthened or shortened on resume (more or
+  // fewer samples of the same state); every other key must be the same.
+  auto stored = h["case"];
+  const auto here = io::case_to_json(spec_);
+  const double stored_measure = stored["run"]["measure_time"].get<double>();
+  stored["run"]["measure_time"] = here["run"]["measure_time"];
+  if (stored != here)
     throw std::runtime_error("checkpoint " + path +
                              " belongs to a different case: run without --resume, or use the "
-                             "case it was written with");
+                             "case it was written with (only run.measure_time may change)");
   auto& p = sim_.particles;
   for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
                   &p.tx, &p.ty, &p.tz, &p.radius, &p.mass, &p.inertia, &p.inv_mass_contact})
@@ -442,6 +448,12 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
   if (extra) extra->assign(extra_bytes.begin(), extra_bytes.end());
   sim_.time = h["time"].get<double>();
   sim_.step_count = h["step_count"].get<std::uint64_t>();
+  if (sim_.step_count > total_steps())
+    throw std::runtime_error(fmt::format(
+        "checkpoint {} is at t = {:.6g} s, past the end of this case (t = {:.6g} s with "
+        "run.measure_time = {:.6g} s; it was written with {:.6g} s): give a measure_time that ends "
+        "after the checkpoint",
+        path, sim_.time, total_time(), spec_.run.measure_time, stored_measure));
   walls_.half_gap = h["walls"][0]; walls_.velocity = h["walls"][1]; walls_.mass = h["walls"][2];
   gap_sum_ = h["gap"][0]; gap_time_ = h["gap"][1]; target_half_gap_ = h["gap"][2];
   gap_frozen_ = h["gap"][3].get<double>() != 0.0;

@@ -106,6 +106,32 @@ TEST(RunCli, KilledRunResumesBitwise) {
   EXPECT_EQ(slurp(d / "a" / "timeseries.csv"), slurp(b / "timeseries.csv"));
 }
 
+TEST(RunCli, ResumeMayLengthenTheMeasurePhaseAndEqualsTheLongerRun) {
+  const auto d = scratch("extend");
+  std::ofstream(d / "case.toml") << kTinyCase;  // measure_time = 0.3
+  const std::string c = (d / "case.toml").string();
+  ASSERT_EQ(run("run " + c + " --quiet --out " + (d / "long").string()), 0);
+  // A shorter run, finished, then resumed with the longer measure phase.
+  const fs::path b = d / "short";
+  ASSERT_EQ(run("run " + c + " --quiet --set run.measure_time=0.2 --out " + b.string()), 0);
+  ASSERT_EQ(run("run " + c + " --quiet --resume --out " + b.string()), 0);
+  EXPECT_EQ(slurp(d / "long" / "timeseries.csv"), slurp(b / "timeseries.csv"));
+  auto ja = nlohmann::json::parse(slurp(d / "long" / "summary.json"));
+  auto jb = nlohmann::json::parse(slurp(b / "summary.json"));
+  EXPECT_EQ(ja["measure"].dump(), jb["measure"].dump());
+  // Shortening to an end before the checkpoint is refused, naming the key.
+  const auto past = test_support::capture(std::string(GRANLIFT_BINARY) + " run " + c +
+                                          " --quiet --resume --set run.measure_time=0.01 --out " +
+                                          b.string());
+  EXPECT_NE(past.rc, 0);
+  EXPECT_NE(past.out.find("measure_time"), std::string::npos) << past.out;
+  // Any other change is still a different case.
+  const auto other = test_support::capture(std::string(GRANLIFT_BINARY) + " run " + c +
+                                           " --quiet --resume --set flow.shear_rate=7 --out " + b.string());
+  EXPECT_NE(other.rc, 0);
+  EXPECT_NE(other.out.find("different case"), std::string::npos) << other.out;
+}
+
 TEST(RunCli, BadCaseFailsCleanlyWithoutSummary) {
   const auto d = scratch("bad");
   std::ofstream(d / "case.toml") << "[flow]\npresure = 1000\n";
