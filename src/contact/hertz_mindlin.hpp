@@ -45,7 +45,12 @@ inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double 
     return false;
   }
   const double r = std::sqrt(rsq);
-  const double rinv = 1.0 / r;
+  // 1/r, R* = r_i r_j / (r_i + r_j) and m* = 1/(1/m_i + 1/m_j) from one
+  // division: the divisions and square roots are what the vectorised law
+  // spends its time on.
+  const double ims = s.inv_mass_sum;
+  const double rec = 1.0 / (r * radsum * ims);
+  const double rinv = radsum * ims * rec;
   const double enx = s.dx * rinv, eny = s.dy * rinv, enz = s.dz * rinv;
   const double deltan = radsum - r;
 
@@ -63,15 +68,15 @@ inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double 
   const double vtrz = vtz - (s.dy * wrx - s.dx * wry);
 
   // Hertz stiffnesses and Tsuji-type damping (normal_model_hertz.h).
-  const double reff = s.ri * s.rj / radsum;
-  const double meff = 1.0 / s.inv_mass_sum;
+  const double reff = s.ri * s.rj * r * ims * rec;
+  const double meff = r * radsum * rec;
   const double sqrtval = std::sqrt(reff * deltan);
   const double Sn = 2.0 * c.youngs_eff * sqrtval;
   const double St = 8.0 * c.shear_eff * sqrtval;
   const double kn = (4.0 / 3.0) * c.youngs_eff * sqrtval;
   const double kt = St;
   const double gamman = c.damping_factor * std::sqrt(Sn * meff);
-  const double gammat = c.damping_factor * std::sqrt(St * meff);
+  const double gammat = gamman * c.tangential_damping_ratio;  // = damping_factor sqrt(St m*)
   const double Fn = kn * deltan - gamman * vn;  // tension allowed (limitForce off)
 
   // Tangential history: accumulate, then project onto the tangent plane
@@ -95,7 +100,8 @@ inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double 
     if (shrmag != 0.0) {
       const double ratio = Ft_friction / Ft_shear;
       Ftx *= ratio; Fty *= ratio; Ftz *= ratio;
-      shear[0] = -Ftx / kt; shear[1] = -Fty / kt; shear[2] = -Ftz / kt;
+      // = -F_t / k_t (LIGGGHTS' form), without three divisions
+      shear[0] *= ratio; shear[1] *= ratio; shear[2] *= ratio;
     } else {
       Ftx = Fty = Ftz = 0.0;
     }

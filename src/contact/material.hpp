@@ -24,6 +24,9 @@ struct PairCoefficients {
   double friction = 0.0;    // mu_p
   // -2 sqrt(5/6) beta: gamma = damping_factor * sqrt(S m*) (normal_model_hertz.h)
   double damping_factor = 0.0;
+  // gamma_t / gamma_n = sqrt(S_t / S_n) = sqrt(8 G* / 2 Y*): one square root
+  // per pair fewer in the law
+  double tangential_damping_ratio = 0.0;
 };
 
 inline double effective_youngs(const Material& a, const Material& b) {
@@ -47,6 +50,7 @@ inline PairCoefficients mix(const Material& a, const Material& b, double restitu
   c.beta = damping_beta(restitution);
   c.friction = friction;
   c.damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * c.beta;
+  c.tangential_damping_ratio = std::sqrt(4.0 * c.shear_eff / c.youngs_eff);
   return c;
 }
 

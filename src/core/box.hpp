@@ -22,7 +22,9 @@ struct Box {
   }
   // The same with the axis' length and periodicity given (hot loops hoist them).
   static double minimum_image(double d, double L, bool is_periodic) {
-    return is_periodic ? d - L * std::nearbyint(d / L) : d;
+    // d * (1/L): the reciprocal is loop-invariant and hoisted, a division
+    // per pair and axis is not.
+    return is_periodic ? d - L * std::nearbyint(d * (1.0 / L)) : d;
   }
 
   // Maps a coordinate into [lo, hi) along a periodic axis.
