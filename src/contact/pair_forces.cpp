@@ -63,11 +63,12 @@ void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& lis
   }
 }
 
-// Where pair forces are added: six arrays (f, t), element i at a[c][i * stride].
+// Where pair forces are added: six arrays (f, t), element i at a[c][i * Stride]
+// (the particles' own arrays: 1; a thread's band buffer: 6, interleaved).
+template <std::size_t Stride>
 struct Sink {
   double* a[6];
-  std::size_t stride;
-  double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * stride]; }
+  double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * Stride]; }
 };
 
 // Pair forces of bulk pairs [k0, k1), added to `sink`, except that partners
@@ -75,9 +76,11 @@ struct Sink {
 // hi. Consecutive pairs share their first particle (the list is sorted by
 // it), whose sums are kept in registers meanwhile; every sum is still taken
 // in pair order.
+// With kFar false every partner is below hi (one thread owns all).
+template <bool kFar>
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkForces& chunk, const Sink& sink, std::uint32_t hi, const Sink& far) {
+                ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far) {
   const bool uniform = materials.size() == 1;
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
@@ -94,10 +97,14 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
         const std::uint32_t j = par[q];  // j > i: never the particle held in registers
         fx += chunk.fx[q]; fy += chunk.fy[q]; fz += chunk.fz[q];
         tx += chunk.tix[q]; ty += chunk.tiy[q]; tz += chunk.tiz[q];
-        const Sink& to = j < hi ? sink : far;
-        const std::uint32_t jj = j < hi ? j : j - hi;
-        to.at(0, jj) -= chunk.fx[q]; to.at(1, jj) -= chunk.fy[q]; to.at(2, jj) -= chunk.fz[q];
-        to.at(3, jj) += chunk.tjx[q]; to.at(4, jj) += chunk.tjy[q]; to.at(5, jj) += chunk.tjz[q];
+        if (!kFar || j < hi) {
+          sink.at(0, j) -= chunk.fx[q]; sink.at(1, j) -= chunk.fy[q]; sink.at(2, j) -= chunk.fz[q];
+          sink.at(3, j) += chunk.tjx[q]; sink.at(4, j) += chunk.tjy[q]; sink.at(5, j) += chunk.tjz[q];
+        } else {
+          const std::uint32_t jj = j - hi;
+          far.at(0, jj) -= chunk.fx[q]; far.at(1, jj) -= chunk.fy[q]; far.at(2, jj) -= chunk.fz[q];
+          far.at(3, jj) += chunk.tjx[q]; far.at(4, jj) += chunk.tjy[q]; far.at(5, jj) += chunk.tjz[q];
+        }
       }
       sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
       sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
@@ -112,12 +119,12 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
                             std::vector<IntruderContact>* contacts) {
   const std::size_t n = p.size();
   const int nthreads = threads_for(n);
-  const Sink own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}, 1};
+  const Sink<1> own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}};
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
     ChunkForces chunk;
-    bulk_pairs(p, box, list, materials, dt, 0, list.first[n], chunk, own,
-               static_cast<std::uint32_t>(n), own);
+    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], chunk, own,
+                      static_cast<std::uint32_t>(n), Sink<6>{});
   } else {
     // Thread t owns particles [lo, hi) and adds to them directly. Partners
     // are always later (j > i), so only partners beyond hi belong to later
@@ -139,9 +146,9 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       auto& buf = buffers_[t];
       buf.assign(6 * band, 0.0);
       double* b = buf.data();
-      const Sink far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}, 6};
+      const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
       ChunkForces chunk;
-      bulk_pairs(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
+      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
 #pragma omp barrier
 #pragma omp single
       for (int q = 0; q < T; ++q) {
