@@ -1,6 +1,6 @@
 // `granlift fluid CASE --slip LIST [--wall no-slip|free-slip]
 //  [--grid coarse|medium|fine | --grid-size NRxNTxNP] [--outer-radius A]
-//  [--far-field upwind|central] --out DIR`:
+//  [--far-field limited|upwind|central] [--outer-condition zero|outflow] --out DIR`:
 // steady Navier-Stokes flow past the fixed, non-rotating intruder in the
 // Newtonian analogue of a case (paper Sec. 3.4): d_i = R d, I = gamma0 d /
 // sqrt(P0/rho), eta = mu(I) P0 / gamma0, rho_f = rho phi.
@@ -38,8 +38,9 @@ struct FluidOptions {
   std::string wall = "no-slip";
   std::string grid = "coarse";
   std::string grid_size;  // "NRxNTxNP", overrides grid
-  std::string far_field = "upwind";
+  std::string far_field = "limited";
   double outer_radius = 200.0;
+  std::string outer_condition = "zero";
   double packing_fraction = theory::kDefaultPackingFraction;
   double memory_limit_gb = 12.0;
   std::string out;
@@ -106,12 +107,17 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
                   "explicit cells NRxNTxNP (r, theta over the half, phi), overriding --grid")
       ->excludes("--grid");
   cmd->add_option("--far-field", opt->far_field,
-                  "far-field advection: upwind (default; hybrid, artificial viscosity where the cell "
-                  "Peclet number exceeds 2) or central")
-      ->check(CLI::IsMember({"upwind", "central"}));
+                  "far-field advection: limited (default; hybrid, artificial viscosity where the cell "
+                  "Peclet number exceeds 2, at most 2 eta), upwind (the same without the limit; its "
+                  "lift grows with --outer-radius) or central")
+      ->check(CLI::IsMember({"limited", "upwind", "central"}));
   cmd->add_option("--outer-radius", opt->outer_radius,
                   "outer boundary radius in intruder radii a (default 200), > 2")
       ->check(CLI::Range(2.0 + 1e-9, 1e6));
+  cmd->add_option("--outer-condition", opt->outer_condition,
+                  "condition on r = R_out: zero (default; u' = 0) or outflow (u' = 0 where the far "
+                  "field enters, zero vorticity and head where it leaves)")
+      ->check(CLI::IsMember({"zero", "outflow"}));
   cmd->add_option("--packing-fraction", opt->packing_fraction,
                   "phi giving rho_f = rho phi (default 0.58), in (0, 1]")
       ->check(CLI::Range(1e-9, 1.0));
@@ -148,8 +154,10 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
                 : opt->grid == "medium" ? fluid::GridLevel::Medium
                                         : fluid::GridLevel::Coarse;
     base.grid_size = explicit_grid;
-    base.upwind = opt->far_field == "upwind";
+    base.upwind = opt->far_field != "central";
+    base.upwind_limit = opt->far_field == "limited" ? 2.0 : 0.0;
     base.outer_radius = opt->outer_radius;
+    if (opt->outer_condition == "outflow") base.outer = fluid::OuterBoundary::Outflow;
     base.memory_limit = opt->memory_limit_gb * 1e9;
 
     const fluid::Estimate est = fluid::estimate(base);
@@ -167,10 +175,10 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
     csv << fmt::format(
         "# granlift fluid {}: units slip_velocity m/s, slip_scaled = u_s/(gamma0 (d_i+d)) (-), "
         "lift/drag N (+z/+x), torque_y N m; rho_f={:.10g} kg/m3 eta={:.10g} Pa s a={:.10g} m "
-        "gamma0={:.10g} 1/s P0={:.10g} Pa wall={} grid={} ({}x{}x{}) far_field={} outer_radius={:g}a\n",
+        "gamma0={:.10g} 1/s P0={:.10g} Pa wall={} grid={} ({}x{}x{}) far_field={} outer_radius={:g}a outer_condition={}\n",
         opt->case_path, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall,
         explicit_grid ? "explicit" : opt->grid, est.grid.n_r, est.grid.n_theta, est.grid.n_phi, opt->far_field,
-        opt->outer_radius);
+        opt->outer_radius, opt->outer_condition);
     csv << "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
            "lift_positive_pressure\n";
     const auto t0 = std::chrono::steady_clock::now();

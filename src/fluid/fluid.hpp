@@ -23,8 +23,11 @@ enum class Wall { NoSlip, FreeSlip };
 enum class GridLevel { Coarse, Medium, Fine };
 // Outer boundary at r = R_out: u' = 0, or the exact Stokes disturbance
 // (physics-methods Sec. 5; only meaningful for rho_f = 0 checks, where it
-// removes the domain-size error so that only discretisation error remains).
-enum class OuterBoundary { Zero, Stokes };
+// removes the domain-size error so that only discretisation error remains),
+// or Outflow: u' = 0 only where u_inf flows in (u_inf . e_r <= 0) and the
+// natural condition of the curl-curl form, n x omega' = 0 and head Pi = 0,
+// where it flows out (docs/fluid.md, "Outer condition").
+enum class OuterBoundary { Zero, Stokes, Outflow };
 enum class Ordering { Amd, Metis };
 
 // Cells of the half-domain grid: n_r radial (logarithmic), n_theta polar over
@@ -51,9 +54,12 @@ struct Problem {
   double wall_stretch = 0.5;
   OuterBoundary outer = OuterBoundary::Zero;
   // Hybrid upwinding: where the cell Peclet number rho |u_inf| h / eta
-  // exceeds 2 the viscosity is raised to rho |u_inf| h / 2 (far field only;
-  // the lift is sensitive to this choice, see docs/fluid.md).
+  // exceeds 2 the viscosity is raised to rho |u_inf| h / 2 (far field only),
+  // but to at most upwind_limit * eta (0 = no limit). Unlimited, the added
+  // viscosity grows like r^2 and makes the far field self-similar, which adds
+  // a spurious lift growing like ln R_out (docs/fluid.md, "Which it is").
   bool upwind = true;
+  double upwind_limit = 2.0;
   bool nonlinear = true;        // iterate rho omega' x u' (else Oseen-linear)
   int max_iterations = 60;
   double tolerance = 1e-10;     // relative change of the solution, max norm

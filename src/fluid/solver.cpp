@@ -86,7 +86,8 @@ struct Grid {
   std::vector<double> rn, rc, tn, tc, pn, pc;
   long n_ur = 0, n_ut = 0, n_up = 0, n_p = 0, n = 0;
 
-  Grid(const GridSize& g, double radius, double outer, double wall_c) {
+  // outer_ur: the outer r-faces r = R_out are unknowns too (Outflow).
+  Grid(const GridSize& g, double radius, double outer, double wall_c, bool outer_ur = false) {
     nr = g.n_r;
     nt = g.n_theta;
     np = g.n_phi;
@@ -109,7 +110,7 @@ struct Grid {
     for (int j = 0; j < nt; ++j) tc.push_back(dt * (j + 0.5));
     for (int k = 0; k <= np; ++k) pn.push_back(dp * k);
     for (int k = 0; k < np; ++k) pc.push_back(dp * (k + 0.5));
-    n_ur = static_cast<long>(nr - 1) * nt * np;
+    n_ur = static_cast<long>(nr - 1 + (outer_ur ? 1 : 0)) * nt * np;
     n_ut = static_cast<long>(nr) * (nt - 1) * np;
     n_up = static_cast<long>(nr) * nt * np;
     n_p = static_cast<long>(nr) * nt * np;
@@ -139,7 +140,15 @@ struct Grid {
 class Discretisation {
  public:
   Discretisation(const Problem& pr, const GridSize& gs)
-      : P_(pr), g_(gs, pr.radius, pr.outer_radius, pr.wall_stretch) {}
+      : P_(pr),
+        g_(gs, pr.radius, pr.outer_radius, pr.wall_stretch, pr.outer == OuterBoundary::Outflow),
+        outflow_(pr.outer == OuterBoundary::Outflow) {}
+
+  bool outflow() const { return outflow_; }
+  // Outflow part of r = R_out: u_inf leaves the domain (u_inf . e_r > 0).
+  // Decided by the far field alone, so the rotation by pi about y (u_s -> -u_s)
+  // maps the pattern onto itself and F_L(-u_s) = -F_L(u_s) still holds.
+  bool is_out(double th, double ph) const { return outflow_ && uinf(g_.R, th, ph)[0] > 0.0; }
 
   const Grid& grid() const { return g_; }
 
@@ -151,7 +160,7 @@ class Discretisation {
   }
   // Outer boundary value of u' (spherical components).
   std::array<double, 3> outer_value(double th, double ph) const {
-    if (P_.outer == OuterBoundary::Zero) return {0.0, 0.0, 0.0};
+    if (P_.outer != OuterBoundary::Stokes) return {0.0, 0.0, 0.0};
     const Basis b = basis(th, ph);
     const double r = g_.R;
     StokesValue s;
@@ -176,7 +185,7 @@ class Discretisation {
   Lin UR(int i, int j, int k) const {
     k = g_.kw(k);
     if (i == 0) return constant(-uinf(g_.a, g_.tc[j], g_.pc[k])[0]);
-    if (i == g_.nr) return constant(outer_value(g_.tc[j], g_.pc[k])[0]);
+    if (i == g_.nr && !outflow_) return constant(outer_value(g_.tc[j], g_.pc[k])[0]);
     Lin l;
     l.add(g_.ur(i, j, k), 1.0);
     return l;
@@ -228,6 +237,7 @@ class Discretisation {
   Lin EP(int i, int j, int k) const {
     if (j <= 0 || j >= g_.nt) return {};
     k = g_.kw(k);
+    if (i == g_.nr && is_out(g_.tn[j], g_.pc[k])) return {};  // natural: n x omega' = 0
     const double lo = rlo(i), hi = rhi(i), dt = g_.dt;
     if (i == 0 && P_.wall == Wall::FreeSlip) {
       // Zero tangential stress on u_r = 0: d(u_th)/dr = u_th/r, so
@@ -276,6 +286,7 @@ class Discretisation {
   // omega'_th on the edge (rn_i, tc_j, pn_k).
   Lin ET(int i, int j, int k) const {
     k = g_.kw(k);
+    if (i == g_.nr && is_out(g_.tc[j], g_.pn[k])) return {};  // natural: n x omega' = 0
     const double lo = rlo(i), hi = rhi(i), st = std::sin(g_.tc[j]), dp = g_.dp;
     if (i == 0 && P_.wall == Wall::FreeSlip) {
       // omega_th = -2 u_ph/a on a free-slip wall; omega_inf,th = -gamma sin th.
@@ -342,14 +353,20 @@ class Discretisation {
 
   // Effective viscosity on an edge: eta, raised to rho |u_inf| h / 2 where the
   // cell Peclet number Pe = rho |u_inf| h / eta exceeds 2 (hybrid upwinding:
-  // central differences for Pe < 2, first-order upwind diffusion beyond).
+  // central differences for Pe < 2, first-order upwind diffusion beyond), and
+  // limited to upwind_limit * eta. The limit matters: with |u_inf| ~ gamma r and
+  // h ~ r d(theta) the unlimited value grows like r^2, so the local shear
+  // length sqrt(nu_eff/gamma) ~ 0.3 r never falls behind r and the inertial
+  // screening of the Stokeslet (Saffman's outer region) is lost; the lift then
+  // grows like ln R_out (+16 % per doubling at u_s = 0.5, docs/fluid.md).
   double mu_edge(double r, double th, double ph) const {
     const double mu = P_.viscosity;
     if (!P_.upwind || P_.density <= 0.0) return mu;
     const auto u = uinf(r, th, ph);
     const double speed = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     const double h = r * std::max({g_.dt, std::sin(th) * g_.dp, g_.local_dlnr(r)});
-    return std::max(mu, 0.5 * P_.density * speed * h);
+    const double m = std::max(mu, 0.5 * P_.density * speed * h);
+    return P_.upwind_limit > 0.0 ? std::min(m, P_.upwind_limit * mu) : m;
   }
 
   // One momentum row: the linear part (viscous + pressure + linearised
@@ -389,7 +406,14 @@ class Discretisation {
     const Grid& g = g_;
     Row R;
     R.row = g.ur(i, j, k);
-    const double Ls = g.rc[i] - g.rc[i - 1];
+    const bool outer = i == g.nr;  // Outflow only: the outer r-face is an unknown
+    if (outer && !is_out(g.tc[j], g.pc[k])) {
+      // Inflow part: u'_r = 0 (scaled like a viscous row).
+      R.lin.add(R.row, P_.viscosity * g.R);
+      return R;
+    }
+    // Outer face: dual cell [rc_{nr-1}, R] (half cell), head Pi = 0 outside.
+    const double Ls = outer ? g.R - g.rc[i - 1] : g.rc[i] - g.rc[i - 1];
     const double A = g.rn[i] * g.rn[i] * g.dp * (std::cos(g.tn[j]) - std::cos(g.tn[j + 1]));
     const double V = A * Ls;
     const double r = g.rn[i];
@@ -401,15 +425,16 @@ class Discretisation {
     if (j + 1 < g.nt)
       visc(r * std::sin(g.tn[j + 1]) * g.dp, EP(i, j + 1, k), mu_edge(r, g.tn[j + 1], g.pc[k]));
     if (j > 0) visc(-r * std::sin(g.tn[j]) * g.dp, EP(i, j, k), mu_edge(r, g.tn[j], g.pc[k]));
-    R.lin.add(g.p(i, j, k), A);
+    if (!outer) R.lin.add(g.p(i, j, k), A);
     R.lin.add(g.p(i - 1, j, k), -A);
-    // Inertia.
+    // Inertia (on the outer face the tangential velocities of the last cell
+    // layer, zero-gradient).
     Lin upavg;
     for (int ii : {i - 1, i})
-      for (int kk : {k, k + 1}) upavg.axpy(0.25, UP(ii, j, kk));
+      for (int kk : {k, k + 1}) upavg.axpy(0.25, UP(outer ? i - 1 : ii, j, kk));
     Lin utavg;
     for (int ii : {i - 1, i})
-      for (int jj : {j, j + 1}) utavg.axpy(0.25, UT(ii, jj, k));
+      for (int jj : {j, j + 1}) utavg.axpy(0.25, UT(outer ? i - 1 : ii, jj, k));
     Lin wth;
     wth.axpy(0.5, ET(i, j, k));
     wth.axpy(0.5, ET(i, j, k + 1));
@@ -513,7 +538,7 @@ class Discretisation {
   template <class F>
   void for_each_row(F&& f) const {
     const Grid& g = g_;
-    for (int i = 1; i < g.nr; ++i)
+    for (int i = 1; i < g.nr + (outflow_ ? 1 : 0); ++i)
       for (int j = 0; j < g.nt; ++j)
         for (int k = 0; k < g.np; ++k) f(row_ur(i, j, k));
     for (int i = 0; i < g.nr; ++i)
@@ -529,6 +554,7 @@ class Discretisation {
  private:
   Problem P_;
   Grid g_;
+  bool outflow_ = false;
 };
 
 // Compressed-column matrix for UMFPACK.
@@ -564,7 +590,8 @@ Assembled assemble(const Discretisation& d) {
   d.for_each_row([&](const Discretisation::Row& R) { emit(R.row, R.lin); });
   // Continuity; the last outer cell of the polar row is replaced by Pi = 0
   // (the system fixes Pi up to a constant; the far-field mean is set later).
-  const int pi = g.nr - 1, pj = 0, pk = 0;
+  // With an outflow part Pi = 0 there fixes the constant: nothing is pinned.
+  const int pi = d.outflow() ? -1 : g.nr - 1, pj = 0, pk = 0;
   for (int i = 0; i < g.nr; ++i)
     for (int j = 0; j < g.nt; ++j)
       for (int k = 0; k < g.np; ++k) {
@@ -632,6 +659,7 @@ void check_problem(const Problem& p) {
   if (!std::isfinite(p.slip_velocity) || !std::isfinite(p.shear_rate)) bad("non-finite flow");
   if (!(p.memory_limit > 0)) bad("memory limit must be > 0");
   if (!(p.wall_stretch > 0.0 && p.wall_stretch <= 1.0)) bad("wall_stretch must be in (0, 1]");
+  if (!(p.upwind_limit == 0.0 || p.upwind_limit >= 1.0)) bad("upwind_limit must be 0 (none) or >= 1");
 }
 
 Estimate symbolic_estimate(const Assembled& as, const GridSize& gs, Umf& umf) {
