@@ -57,6 +57,7 @@ TEST(FluidCli, BadArgumentsExitTwoNamingTheFlag) {
                         Case{"--slip 0.1 --grid-size 10x8x30 --out " + o, "--grid-size"},
                         Case{"--slip 0.1 --grid-size 10x8 --out " + o, "--grid-size"},
                         Case{"--slip 0.1 --far-field sideways --out " + o, "--far-field"},
+                        Case{"--slip 0.1 --outer-condition open --out " + o, "--outer-condition"},
                         Case{"--slip 0.1", "--out"}}) {
     const CliRun r = run_cli("fluid " + c + " " + k.args);
     EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out;
@@ -92,4 +93,16 @@ TEST(FluidCli, ExplicitGridAndCentralFarField) {
   EXPECT_NE(r.out.find("grid 4x4x16"), std::string::npos) << r.out;
   const std::string units = first_line(d / "out" / "fluid.csv");
   EXPECT_NE(units.find("grid=explicit (4x4x16) far_field=central"), std::string::npos) << units;
+}
+
+TEST(FluidCli, LimitedFarFieldAndOutflowConditionAreRecorded) {
+  if (!fs::exists(GRANLIFT_BINARY)) GTEST_SKIP() << "granlift binary not built";
+  const fs::path d = scratch("outflow");
+  const CliRun r = run_cli("fluid " + (d / "case.toml").string() +
+                           " --slip 0.1 --outer-radius 3 --grid-size 4x4x16 --outer-condition outflow --out " +
+                           (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string units = first_line(d / "out" / "fluid.csv");
+  EXPECT_NE(units.find("far_field=limited outer_radius=3a outer_condition=outflow"), std::string::npos)
+      << units;
 }

@@ -101,6 +101,45 @@ TEST(FluidInertia, FieldIsSampledOnTheSymmetryPlane) {
   }
 }
 
+TEST(FluidInertia, LiftDoesNotGrowWithOuterRadius) {
+  // Regression guard for the far-field upwinding (docs/fluid.md, "Which it
+  // is"). With the artificial viscosity unlimited (upwind_limit = 0) it grows
+  // like r^2, the far field loses its inertial screening and the lift grows
+  // like ln R_out: at u_s = 0.5 on this grid 800a -> 1600a gave +18 %
+  // (-0.1336 -> -0.1580 N, and 200a -> 800a +34 %). Limited to 2 eta the
+  // lift is domain-independent there: -0.106286 -> -0.106089 N (-0.2 %).
+  const gf::Result r8 = gf::solve(base_case(0.5, 6, 800.0));
+  const gf::Result r16 = gf::solve(base_case(0.5, 6, 1600.0));
+  std::printf("u_s = 0.5: F_L(800a) = %.6g N, F_L(1600a) = %.6g N (%+.2f %%), %.1f + %.1f s\n", r8.lift,
+              r16.lift, 100.0 * (r16.lift / r8.lift - 1.0), r8.seconds, r16.seconds);
+  EXPECT_LT(std::abs(r16.lift / r8.lift - 1.0), 0.03);
+  EXPECT_LT(std::abs(r16.drag / r8.drag - 1.0), 0.01);
+  // Shi & Rzehak at u_s = 0.5 (physics-methods Sec. 4): -0.0978 N; the
+  // large-domain value of this grid is 8.5 % above it.
+  EXPECT_LT(std::abs(r16.lift / -0.0978 - 1.0), 0.15);
+}
+
+TEST(FluidInertia, OutflowConditionIsOddAndCloseToZeroCondition) {
+  // The outer condition is not what makes the lift depend on R_out
+  // (docs/fluid.md, "Which it is"): with u' = 0 only on the inflow part of
+  // r = R_out and n x omega' = 0, Pi = 0 on the outflow part the lift at
+  // 200a moves by +2.0 % (40 x 6 x 24, u_s = 0.05), while with the unlimited
+  // upwinding 200a -> 400a moved it by +11 % with either condition. The
+  // inflow/outflow pattern follows u_inf, so the rotation by pi about y still
+  // maps u_s onto -u_s.
+  gf::Problem p = base_case(0.05);
+  gf::Problem q = p;
+  q.outer = gf::OuterBoundary::Outflow;
+  gf::Problem qm = q;
+  qm.slip_velocity = -0.05;
+  const gf::Result r0 = gf::solve(p), r = gf::solve(q), rm = gf::solve(qm);
+  std::printf("F_L at 200a: u' = 0 %.6g N, outflow %.6g N (%+.2f %%), outflow at -u_s %.6g N\n", r0.lift,
+              r.lift, 100.0 * (r.lift / r0.lift - 1.0), rm.lift);
+  EXPECT_NEAR(r.lift, -rm.lift, 1e-9 * std::abs(r.lift));
+  EXPECT_LT(std::abs(r.lift / r0.lift - 1.0), 0.04);
+  EXPECT_LT(std::abs(r.drag / r0.drag - 1.0), 0.01);
+}
+
 // ---- opt-in long validations (GRANLIFT_LONG_TESTS=1): production grids.
 TEST(FluidLong, CoarseLevelMatchesShiRzehak) {
   if (!long_tests()) GTEST_SKIP() << "set GRANLIFT_LONG_TESTS=1";
