@@ -34,6 +34,15 @@ _META = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)=([^\s,;]+)")
 HOW = "granlift fluid CASE --slip LIST --out DIR/fluid writes them"
 
 
+def _read_columns(path, columns):
+    """The named columns of a CSV file as arrays; DataError names any missing."""
+    header, rows = read_csv(path)
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise DataError("%s: missing column(s) %s" % (path, ", ".join(missing)))
+    return {c: np.array([to_float(r[c]) for r in rows]) for c in columns}
+
+
 def _slip_of(path, prefix):
     tag = os.path.basename(path)[len(prefix):-len(".csv")]
     v = to_float(tag)
@@ -93,7 +102,7 @@ class FluidSet:
 
     def slip_scaled(self, u):
         if self.table is not None and "slip_scaled" in self.table:
-            m = np.abs(self.table["slip_velocity"] - u) <= 1e-9 * max(1.0, abs(u))
+            m = self._rows_at(u)
             if m.any() and math.isfinite(self.table["slip_scaled"][m][0]):
                 return float(self.table["slip_scaled"][m][0])
         return u / self.velocity_scale
@@ -103,29 +112,24 @@ class FluidSet:
         paths = self.surface_paths if kind == "surface" else self.field_paths
         return [u for u in paths if u >= 0]
 
+    def _rows_at(self, u):
+        """Mask of the fluid.csv rows at slip velocity u."""
+        return np.abs(self.table["slip_velocity"] - u) <= 1e-9 * max(1.0, abs(u))
+
     def row(self, u, col):
         """fluid.csv value at slip u (nan when absent)."""
         if self.table is None or col not in self.table:
             return math.nan
-        m = np.abs(self.table["slip_velocity"] - u) <= 1e-9 * max(1.0, abs(u))
+        m = self._rows_at(u)
         return float(self.table[col][m][0]) if m.any() else math.nan
 
     def surface(self, u):
-        path = self.surface_paths[u]
-        header, rows = read_csv(path)
-        missing = [c for c in SURFACE_COLUMNS if c not in header]
-        if missing:
-            raise DataError("%s: missing column(s) %s" % (path, ", ".join(missing)))
-        return {c: np.array([to_float(r[c]) for r in rows]) for c in SURFACE_COLUMNS}
+        return _read_columns(self.surface_paths[u], SURFACE_COLUMNS)
 
     def field(self, u):
         """(xs, zs, {u, w, p}) on the regular grid, nan inside the sphere."""
         path = self.field_paths[u]
-        header, rows = read_csv(path)
-        missing = [c for c in FIELD_COLUMNS if c not in header]
-        if missing:
-            raise DataError("%s: missing column(s) %s" % (path, ", ".join(missing)))
-        t = {c: np.array([to_float(r[c]) for r in rows]) for c in FIELD_COLUMNS}
+        t = _read_columns(path, FIELD_COLUMNS)
         xs, zs = np.unique(t["x"]), np.unique(t["z"])
         if len(xs) < 2 or len(zs) < 2:
             raise DataError("%s: fewer than 2 x or z values" % path)

@@ -141,14 +141,13 @@ class Discretisation {
  public:
   Discretisation(const Problem& pr, const GridSize& gs)
       : P_(pr),
-        g_(gs, pr.radius, pr.outer_radius, pr.wall_stretch, pr.outer == OuterBoundary::Outflow),
-        outflow_(pr.outer == OuterBoundary::Outflow) {}
+        g_(gs, pr.radius, pr.outer_radius, pr.wall_stretch, pr.outer == OuterBoundary::Outflow) {}
 
-  bool outflow() const { return outflow_; }
+  bool outflow() const { return P_.outer == OuterBoundary::Outflow; }
   // Outflow part of r = R_out: u_inf leaves the domain (u_inf . e_r > 0).
   // Decided by the far field alone, so the rotation by pi about y (u_s -> -u_s)
   // maps the pattern onto itself and F_L(-u_s) = -F_L(u_s) still holds.
-  bool is_out(double th, double ph) const { return outflow_ && uinf(g_.R, th, ph)[0] > 0.0; }
+  bool is_out(double th, double ph) const { return outflow() && uinf(g_.R, th, ph)[0] > 0.0; }
 
   const Grid& grid() const { return g_; }
 
@@ -185,7 +184,7 @@ class Discretisation {
   Lin UR(int i, int j, int k) const {
     k = g_.kw(k);
     if (i == 0) return constant(-uinf(g_.a, g_.tc[j], g_.pc[k])[0]);
-    if (i == g_.nr && !outflow_) return constant(outer_value(g_.tc[j], g_.pc[k])[0]);
+    if (i == g_.nr && !outflow()) return constant(outer_value(g_.tc[j], g_.pc[k])[0]);
     Lin l;
     l.add(g_.ur(i, j, k), 1.0);
     return l;
@@ -538,7 +537,7 @@ class Discretisation {
   template <class F>
   void for_each_row(F&& f) const {
     const Grid& g = g_;
-    for (int i = 1; i < g.nr + (outflow_ ? 1 : 0); ++i)
+    for (int i = 1; i < g.nr + (outflow() ? 1 : 0); ++i)
       for (int j = 0; j < g.nt; ++j)
         for (int k = 0; k < g.np; ++k) f(row_ur(i, j, k));
     for (int i = 0; i < g.nr; ++i)
@@ -554,7 +553,6 @@ class Discretisation {
  private:
   Problem P_;
   Grid g_;
-  bool outflow_ = false;
 };
 
 // Compressed-column matrix for UMFPACK.
