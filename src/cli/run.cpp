@@ -53,7 +53,7 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--out", o->out, "output directory (timeseries.csv, summary.json, checkpoint.bin)")
       ->required();
   cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
-  cmd->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin if it exists");
+  cmd->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin if it exists (same case; only run.measure_time may differ)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o, &ctx]() {
     io::CaseSpec c;
