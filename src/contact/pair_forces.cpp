@@ -63,6 +63,24 @@ void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& lis
   }
 }
 
+// The pair streams (history, read and written; owner and partner indices)
+// are a large share of a step's memory traffic and, once the list outgrows
+// the caches, the law stalled on them (perf at R = 3): they are prefetched
+// a few chunks ahead, one request per cache line.
+constexpr std::uint32_t kPrefetchChunks = 2;
+void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint32_t k1) {
+  if (k >= k1) return;
+  const std::uint32_t m = std::min(kChunk, k1 - k);
+  const char* h = reinterpret_cast<const char*>(list.history.data() + 3 * static_cast<std::size_t>(k));
+  for (std::size_t b = 0; b < 3 * sizeof(double) * m; b += 64) __builtin_prefetch(h + b, 1);
+  const char* o = reinterpret_cast<const char*>(list.owner.data() + k);
+  const char* q = reinterpret_cast<const char*>(list.partner.data() + k);
+  for (std::size_t b = 0; b < sizeof(std::uint32_t) * m; b += 64) {
+    __builtin_prefetch(o + b);
+    __builtin_prefetch(q + b);
+  }
+}
+
 // Where pair forces are added: six arrays (f, t), element i at a[c][i * Stride]
 // (the particles' own arrays: 1; a thread's band buffer: 6, interleaved).
 template <std::size_t Stride>
@@ -84,6 +102,7 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   const bool uniform = materials.size() == 1;
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
+    prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
     const std::uint32_t* own = list.owner.data() + c0;

@@ -5,7 +5,7 @@
 namespace granlift::integrate {
 
 void Simulation::compute_forces() {
-  particles.zero_forces();
+  // The force sums were cleared by initial_integrate.
   intruder_contacts.clear();
   contact_forces.compute(particles, box, neighbors, materials, dt,
                          record_intruder_contacts ? &intruder_contacts : nullptr);

@@ -6,16 +6,18 @@ namespace granlift::integrate {
 
 namespace {
 // Half kick of the integrated degrees of freedom (and, with drift, the
-// position update); prescribed ones keep their velocity. Raw restrict
-// pointers and selects instead of branches, so that the loop vectorises.
+// position update and the clearing of the force sums for the coming force
+// evaluation: one pass over memory instead of two); prescribed ones keep
+// their velocity. Raw restrict pointers and selects instead of branches, so
+// that the loop vectorises.
 void kick_and_drift(std::size_t n, int threads, double half, double dt, bool drift,
                     const std::uint8_t* __restrict dof, const double* __restrict mass,
                     const double* __restrict inertia, double* __restrict vx,
                     double* __restrict vy, double* __restrict vz, double* __restrict wx,
-                    double* __restrict wy, double* __restrict wz, const double* __restrict fx,
-                    const double* __restrict fy, const double* __restrict fz,
-                    const double* __restrict tx, const double* __restrict ty,
-                    const double* __restrict tz, double* __restrict x, double* __restrict y,
+                    double* __restrict wy, double* __restrict wz, double* __restrict fx,
+                    double* __restrict fy, double* __restrict fz,
+                    double* __restrict tx, double* __restrict ty,
+                    double* __restrict tz, double* __restrict x, double* __restrict y,
                     double* __restrict z) {
 #pragma omp parallel for simd schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
@@ -33,6 +35,8 @@ void kick_and_drift(std::size_t n, int threads, double half, double dt, bool dri
       x[i] += dt * ux;
       y[i] += dt * uy;
       z[i] += dt * uz;
+      fx[i] = fy[i] = fz[i] = 0.0;
+      tx[i] = ty[i] = tz[i] = 0.0;
     }
   }
 }

@@ -7,7 +7,8 @@
 
 namespace granlift::integrate {
 
-// v += dt/2 F/m, omega += dt/2 T/I (free DOFs); x += dt v (all particles).
+// v += dt/2 F/m, omega += dt/2 T/I (free DOFs); x += dt v (all particles);
+// then F = T = 0, ready for the next force evaluation (fused: one pass).
 void initial_integrate(Particles& p, double dt);
 // v += dt/2 F/m, omega += dt/2 T/I (free DOFs).
 void final_integrate(Particles& p, double dt);
