@@ -2,7 +2,7 @@
 # granlift vs LIGGGHTS 3.8 on the same steady shearing state, side by side.
 #
 #   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
-#                     [--from R=RUNDIR ...]
+#                     [--from R=RUNDIR ...] [--liggghts-skin METRES]
 #
 # For each case (size ratio R of examples/paper-base.toml): granlift builds the
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
@@ -11,11 +11,12 @@
 # skin, controller) and times `--repeats` x `--steps` steps at 1 and then 2
 # threads (one warm-up); `--from R=RUNDIR` starts case R instead from the last
 # checkpoint of `granlift run ... --out RUNDIR` (a developed shearing state,
-# e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks. Prints a table
+# e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks
+# (neighbour skin 0.1 d unless --liggghts-skin; granlift uses its own, 0.05 d). Prints a table
 # and one JSON object per measurement (bench/out/results.jsonl).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cases="1 3"; steps=2000; warmup=2000; repeats=3
+cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=()
 declare -A from=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,9 +24,10 @@ while [ $# -gt 0 ]; do
     --steps) steps="$2"; shift 2;;
     --warmup) warmup="$2"; shift 2;;
     --repeats) repeats="$2"; shift 2;;
+    --liggghts-skin) lskin=(--liggghts-skin "$2"); shift 2;;
     --from) [[ "$2" == *=* ]] || { echo "bench/run.sh: --from wants R=RUNDIR, got '$2'" >&2; exit 2; }
             from["${2%%=*}"]="${2#*=}"; shift 2;;
-    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from)" >&2; exit 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin)" >&2; exit 2;;
   esac
 done
 command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
@@ -47,7 +49,7 @@ for R in $cases; do
   fi
   OMP_NUM_THREADS=2 /usr/bin/time -v -o "$dir/time-granlift.txt" ./build/granlift bench \
     "${start[@]}" --steps "$steps" \
-    --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" > "$dir/granlift.jsonl"
+    --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" "${lskin[@]}" > "$dir/granlift.jsonl"
   python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" >> "$out/results.jsonl" <<'PY'
 import json, sys
 for line in open(sys.argv[1]):
@@ -68,11 +70,15 @@ loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in
          re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", open(log).read())]
 timed = [l for l in loops if l[1] == steps]
 rates = [l[1] * l[2] / l[0] for l in timed]
+text = open(log).read()
+builds = [int(b) for b in re.findall(r"Neighbor list builds = (\d+)", text)]
+skin = float(re.search(r"^neighbor ([0-9.eE+-]+) bin", open(log.rsplit("/", 1)[0] + "/in.shear").read(), re.M).group(1))
 print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R,
                   "particles": timed[0][2], "steps": steps, "repeats": len(timed),
                   "particle_steps_per_second": statistics.median(rates), "rates": rates,
                   "wall_seconds_median": statistics.median([l[0] for l in timed]),
-                  "peak_memory_kb": peak * np_,
+                  "peak_memory_kb": peak * np_, "skin": skin,
+                  "neighbor_builds_per_run": builds[-len(timed):] if builds else None,
                   # upper bound on CPU per step (includes read_data and setup)
                   "particle_steps_per_cpu_second": timed[0][2] * steps * len(timed) / cpu}))
 PY

@@ -75,8 +75,11 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   sim_.box.lo = {-0.5 * scales_.length, -0.5 * scales_.width, -1.0};
   sim_.box.hi = {0.5 * scales_.length, 0.5 * scales_.width, 1.0};
   sim_.box.periodic = {true, true, false};
-  // Skin 0.1 d; displacements measured against the imposed streaming flow.
-  sim_.neighbors = neighbor::VerletList({.skin = 0.1 * d,
+  // Skin 0.05 d; displacements measured against the imposed streaming flow,
+  // so that a list lasts ~70 steps at R = 3 even so. Against 0.1 d it lists
+  // 14 % fewer pairs (R = 3: 507k vs 588k) for twice the builds, and ran
+  // 19 % (R = 3) and 5 % (R = 1) faster (2026-12-16, docs/performance.md).
+  sim_.neighbors = neighbor::VerletList({.skin = kSkinPerDiameter * d,
                                          .affine_shear_rate = c.flow.shear_rate,
                                          .affine_offset_velocity = c.u0()});
   build_bed_and_walls();

@@ -34,6 +34,9 @@ struct CellScales {
 };
 CellScales cell_scales(const io::CaseSpec& c);
 
+// Neighbour-list skin of the cell, in mean bed diameters d (shear_cell.cpp).
+inline constexpr double kSkinPerDiameter = 0.05;
+
 class ShearCell {
  public:
   explicit ShearCell(const io::CaseSpec& c);

@@ -20,7 +20,8 @@ namespace granlift::cli {
 
 namespace {
 
-void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long steps, int repeats) {
+void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long steps, int repeats,
+                    double skin) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
   const auto& sim = cell.sim();
@@ -66,7 +67,7 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
   f << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
        "communicate single vel yes\nunits si\nprocessors * * *\n";
   f << "read_data data.lmp\n";
-  f << fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", sim.neighbors.settings().skin);
+  f << fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", skin);
   f << fmt::format("fix m1 all property/global youngsModulus peratomtype {0} {0} {0} {0}\n", m.youngs_modulus);
   f << fmt::format("fix m2 all property/global poissonsRatio peratomtype {0} {0} {0} {0}\n", m.poisson_ratio);
   f << "fix m3 all property/global coefficientRestitution peratomtypepair 4";
@@ -97,6 +98,7 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
 void add_bench_command(CLI::App& app, CommandContext& ctx) {
   struct Opts {
     std::string case_path, liggghts_dir, from;
+    double liggghts_skin = 0.0;  // m; 0: 0.1 d
     std::vector<std::string> sets;
     long warmup = 2000, steps = 2000;
     int repeats = 3;
@@ -121,6 +123,10 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                   "up: a fully developed shearing state; --warmup is then ignored");
   cmd->add_option("--liggghts-dir", o->liggghts_dir,
                   "write data.lmp and in.shear for LIGGGHTS (same state, same settings) here");
+  cmd->add_option("--liggghts-skin", o->liggghts_skin,
+                  "LIGGGHTS' neighbour skin in m (default 0.1 d, the usual DEM choice and "
+                  "LIGGGHTS' faster one here; granlift's own is 0.05 d, see docs/performance.md)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->callback([o, &ctx]() {
     io::CaseSpec c;
     try {
@@ -162,7 +168,9 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       std::cerr << fmt::format("granlift bench: from {} at t = {:.4f} s (phase {})\n", o->from,
                                sim.time, cell.phase());
     }
-    if (!o->liggghts_dir.empty()) write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats);
+    const double liggghts_skin = o->liggghts_skin > 0 ? o->liggghts_skin : 0.1 * cell.scales().d;
+    if (!o->liggghts_dir.empty())
+      write_liggghts(cell, o->liggghts_dir, o->steps, o->repeats, liggghts_skin);
     const double start_time = sim.time;
     std::vector<int> counts = o->threads;
     if (counts.empty()) counts.push_back(omp_get_max_threads());
@@ -201,6 +209,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                           {"neighbor_builds", sim.neighbors.builds() - builds0},
                           {"pairs", sim.neighbors.pair_count()},
                           {"skin", sim.neighbors.settings().skin},
+                          {"liggghts_skin", liggghts_skin},
                           {"time_step", sim.dt}};
       std::cout << j.dump() << std::endl;
     }
