@@ -150,13 +150,29 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     // threads: those go to a thread buffer over the band [hi, max j], which
     // the spatial sort keeps to about one layer of cells. The buffers are
     // then added in thread order: bitwise reproducible for a thread count.
-    if (static_cast<int>(buffers_.size()) != nthreads) buffers_.assign(nthreads, {});
-    band_.assign(nthreads, 0);
 #pragma omp parallel num_threads(nthreads)
     {
       const int t = omp_get_thread_num();
       const int T = omp_get_num_threads();
-      const auto lo = static_cast<std::uint32_t>(n * t / T), hi = static_cast<std::uint32_t>(n * (t + 1) / T);
+      // Blocks of equal pair counts, not particle counts: the pair work is
+      // what is split (equal particle blocks left one thread 20 % more
+      // pairs at R = 1 and the other waiting). It depends on the list and
+      // the thread count only: reproducible.
+#pragma omp single
+      {
+        if (static_cast<int>(buffers_.size()) != T) buffers_.assign(T, {});
+        band_.assign(T, 0);
+        split_.assign(T + 1, 0);
+        const std::uint64_t npairs = list.first[n];
+        for (int q = 1; q < T; ++q) {
+          const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / T);
+          const auto at = std::lower_bound(list.first.begin(),
+                                           list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
+          split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
+        }
+        split_[T] = static_cast<std::uint32_t>(n);
+      }
+      const std::uint32_t lo = split_[t], hi = split_[t + 1];
       const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
       std::uint32_t max_j = 0;
       for (std::uint32_t k = k0; k < k1; ++k) max_j = std::max(max_j, list.partner[k]);
@@ -171,7 +187,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
 #pragma omp barrier
 #pragma omp single
       for (int q = 0; q < T; ++q) {
-        const std::size_t h = n * (q + 1) / T;
+        const std::size_t h = split_[q + 1];
         const double* bq = buffers_[q].data();
         for (std::size_t m = 0; m < band_[q]; ++m) {
           const std::size_t i = h + m;

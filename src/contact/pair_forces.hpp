@@ -58,6 +58,7 @@ class ContactForces {
  private:
   std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle of its band (f, t)
   std::vector<std::size_t> band_;              // per thread: particles in its band beyond its range
+  std::vector<std::uint32_t> split_;           // thread t owns particles [split_[t], split_[t+1])
 };
 
 // The plain O(N^2) reference: every pair, by tag, with its own history map.
