@@ -2,7 +2,7 @@
 # granlift vs LIGGGHTS 3.8 on the same steady shearing state, side by side.
 #
 #   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
-#                     [--from R=RUNDIR ...] [--liggghts-skin METRES]
+#                     [--from R=RUNDIR ...] [--liggghts-skin METRES] [--rounds K]
 #
 # For each case (size ratio R of examples/paper-base.toml): granlift builds the
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
@@ -13,10 +13,14 @@
 # checkpoint of `granlift run ... --out RUNDIR` (a developed shearing state,
 # e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks
 # (neighbour skin 0.1 d unless --liggghts-skin; granlift uses its own, 0.05 d). Prints a table
-# and one JSON object per measurement (bench/out/results.jsonl).
+# and one JSON object per measurement (bench/out/results.jsonl). `--rounds K`
+# repeats the granlift/LIGGGHTS sequence K times, alternating the codes, and
+# reports each round's ratios and their median: on a shared machine whose
+# speed drifts by 10-20 % over minutes, a ratio of two runs taken back to
+# back is the robust figure, not either rate alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=()
+cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=(); rounds=1
 declare -A from=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -24,10 +28,11 @@ while [ $# -gt 0 ]; do
     --steps) steps="$2"; shift 2;;
     --warmup) warmup="$2"; shift 2;;
     --repeats) repeats="$2"; shift 2;;
+    --rounds) rounds="$2"; shift 2;;
     --liggghts-skin) lskin=(--liggghts-skin "$2"); shift 2;;
     --from) [[ "$2" == *=* ]] || { echo "bench/run.sh: --from wants R=RUNDIR, got '$2'" >&2; exit 2; }
             from["${2%%=*}"]="${2#*=}"; shift 2;;
-    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin)" >&2; exit 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin, --rounds)" >&2; exit 2;;
   esac
 done
 command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
@@ -40,7 +45,8 @@ out=bench/out; mkdir -p "$out"; : > "$out/results.jsonl"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 peak_kb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$1"; }
 for R in $cases; do
-  dir="$out/R$R"; mkdir -p "$dir"
+ for round in $(seq "$rounds"); do
+  dir="$out/R$R"; [ "$rounds" -gt 1 ] && dir="$out/R$R/round$round"; mkdir -p "$dir"
   # One warm-up, then 1 and 2 threads one after the other on the same state.
   if [ -n "${from[$R]:-}" ]; then
     start=("${from[$R]}/case.resolved.toml" --from "${from[$R]}")
@@ -50,21 +56,23 @@ for R in $cases; do
   OMP_NUM_THREADS=2 /usr/bin/time -v -o "$dir/time-granlift.txt" ./build/granlift bench \
     "${start[@]}" --steps "$steps" \
     --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" "${lskin[@]}" > "$dir/granlift.jsonl"
-  python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" >> "$out/results.jsonl" <<'PY'
+  python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" "$round" >> "$out/results.jsonl" <<'PY'
 import json, sys
 for line in open(sys.argv[1]):
     j = json.loads(line)
     j["peak_memory_kb"] = int(sys.argv[2])  # the whole process (both thread counts)
     j["size_ratio"] = float(sys.argv[3])
+    j["round"] = int(sys.argv[4])
     print(json.dumps(j))
 PY
   for np in 1 2; do
     (cd "$dir/liggghts" && /usr/bin/time -v -o "../time-liggghts-$np.txt" \
        mpirun --oversubscribe -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)
     cpu=$(awk -F: '/User time|System time/ {s += $2} END {print s}' "$dir/time-liggghts-$np.txt")
-    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" "$cpu" >> "$out/results.jsonl" <<'PY'
+    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" "$cpu" "$round" >> "$out/results.jsonl" <<'PY'
 import json, re, statistics, sys
 log, peak, R, np_, steps = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+rnd = int(sys.argv[7])
 cpu = float(sys.argv[6])  # whole process, all ranks: setup + every timed run
 loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in
          re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", open(log).read())]
@@ -73,7 +81,7 @@ rates = [l[1] * l[2] / l[0] for l in timed]
 text = open(log).read()
 builds = [int(b) for b in re.findall(r"Neighbor list builds = (\d+)", text)]
 skin = float(re.search(r"^neighbor ([0-9.eE+-]+) bin", open(log.rsplit("/", 1)[0] + "/in.shear").read(), re.M).group(1))
-print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R,
+print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R, "round": rnd,
                   "particles": timed[0][2], "steps": steps, "repeats": len(timed),
                   "particle_steps_per_second": statistics.median(rates), "rates": rates,
                   "wall_seconds_median": statistics.median([l[0] for l in timed]),
@@ -83,23 +91,38 @@ print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": 
                   "particle_steps_per_cpu_second": timed[0][2] * steps * len(timed) / cpu}))
 PY
   done
+ done
 done
 python3 - "$out/results.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-print(f"{'code':9s} {'R':>3s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'p-steps/cpu-s':>13s} {'MB':>7s} {'B/particle':>10s}")
+print(f"{'code':9s} {'R':>3s} {'round':>5s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'p-steps/cpu-s':>13s} {'MB':>7s} {'B/particle':>10s}")
 for r in rows:
     w = r.get("threads", r.get("mpi_ranks"))
-    print(f"{r['code']:9s} {r['size_ratio']:3.0f} {w:7d} {r['particles']:9d} {r['steps']:6d} {r['wall_seconds_median']:8.2f} "
+    print(f"{r['code']:9s} {r['size_ratio']:3.0f} {r.get('round', 1):5d} {w:7d} {r['particles']:9d} {r['steps']:6d} {r['wall_seconds_median']:8.2f} "
           f"{r['particle_steps_per_second']:10.3g} {r.get('particle_steps_per_cpu_second', 0):13.3g} {r['peak_memory_kb']/1024:7.1f} {r['peak_memory_kb']*1024/r['particles']:10.0f}")
-by = {(r["code"], r["size_ratio"], r.get("threads", r.get("mpi_ranks"))): r for r in rows}
+import statistics
+by = {(r["code"], r["size_ratio"], r.get("threads", r.get("mpi_ranks")), r.get("round", 1)): r for r in rows}
 for R in sorted({r["size_ratio"] for r in rows}):
-    for w in (1, 2):
-        g, l = by.get(("granlift", R, w)), by.get(("liggghts", R, w))
-        if g and l:
-            print(f"R={R:.0f}, {w} core(s): granlift / LIGGGHTS = {g['particle_steps_per_second']/l['particle_steps_per_second']:.2f} (wall), "
-                  f"{g['particle_steps_per_cpu_second']/l['particle_steps_per_cpu_second']:.2f} (CPU time)")
-    g1, g2 = by.get(("granlift", R, 1)), by.get(("granlift", R, 2))
-    if g1 and g2:
-        print(f"R={R:.0f}: granlift 2-thread / 1-thread = {g2['particle_steps_per_second']/g1['particle_steps_per_second']:.2f}")
+    rounds = sorted({r.get("round", 1) for r in rows if r["size_ratio"] == R})
+    med = {}
+    for k in rounds:
+        tag = f"R={R:.0f}" + (f", round {k}" if len(rounds) > 1 else "")
+        for w in (1, 2):
+            g, l = by.get(("granlift", R, w, k)), by.get(("liggghts", R, w, k))
+            if g and l:
+                rw = g['particle_steps_per_second'] / l['particle_steps_per_second']
+                rc = g['particle_steps_per_cpu_second'] / l['particle_steps_per_cpu_second']
+                med.setdefault(("wall", w), []).append(rw)
+                print(f"{tag}, {w} core(s): granlift / LIGGGHTS = {rw:.2f} (wall), {rc:.2f} (CPU time)")
+        g1, g2 = by.get(("granlift", R, 1, k)), by.get(("granlift", R, 2, k))
+        if g1 and g2:
+            s21 = g2['particle_steps_per_second'] / g1['particle_steps_per_second']
+            med.setdefault(("scale", 2), []).append(s21)
+            print(f"{tag}: granlift 2-thread / 1-thread = {s21:.2f}")
+    if len(rounds) > 1:
+        for (kind, w), v in sorted(med.items()):
+            what = f"granlift / LIGGGHTS, {w} core(s)" if kind == "wall" else "granlift 2-thread / 1-thread"
+            print(f"R={R:.0f}, median of {len(v)} rounds: {what} = {statistics.median(v):.2f} "
+                  f"(range {min(v):.2f}-{max(v):.2f})")
 PY
