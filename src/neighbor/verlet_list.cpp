@@ -56,9 +56,20 @@ struct CellGrid {
     return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx;
   }
   // Cells within `reach` cells of (cx, cy, cz), each once (periodic images
-  // of small grids would otherwise repeat cells).
+  // of small grids would otherwise repeat cells), in ascending order.
   void stencil(int cx, int cy, int cz, int reach, std::vector<std::size_t>& out) const {
     out.clear();
+    const int c0[3] = {cx, cy, cz};
+    bool interior = true;  // no wrap, no clipping, no repeats: plain offsets
+    for (int a = 0; a < 3; ++a) interior = interior && c0[a] >= reach && c0[a] + reach < n[a];
+    if (interior) {
+      // The neighbour-list build asks for this one per cell, 27 cells each:
+      // the general path below (wrap, sort, unique) was 2 % of a step.
+      for (int dz = -reach; dz <= reach; ++dz)
+        for (int dy = -reach; dy <= reach; ++dy)
+          for (int dx = -reach; dx <= reach; ++dx) out.push_back(index(cx + dx, cy + dy, cz + dz));
+      return;
+    }
     int r[3] = {reach, reach, reach};
     for (int a = 0; a < 3; ++a)
       if (periodic[a] && 2 * r[a] + 1 > n[a]) r[a] = (n[a] - 1) / 2 + ((n[a] - 1) % 2);
@@ -113,6 +124,13 @@ struct HistoryBuckets {
     return false;
   }
 };
+
+// True unless order[k] == k for all k.
+bool permuted_order(const std::vector<std::uint32_t>& order) {
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (order[k] != k) return true;
+  return false;
+}
 
 std::vector<std::uint32_t> make_index_of_tag(const Particles& p) {
   std::uint32_t mx = 0;
@@ -213,6 +231,8 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   buckets.fill(n, saved, index_of_tag);
 
   // 5. Bulk half list, i < j, neither an intruder, not both prescribed.
+  // Particle index order is cell order when sorted (or already in order).
+  const bool cell_ordered = settings_.spatial_sort || !permuted_order(order);
   const int nthreads = threads_for(n);
   std::vector<std::vector<std::uint32_t>> part_partner(nthreads);
   std::vector<std::uint32_t> count(n, 0);
@@ -238,7 +258,10 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
         stencil_of = ci;
       }
       const std::size_t before = out.size();
-      for (std::size_t c : cells)
+      for (std::size_t c : cells) {
+        // Sorted by cell, a later particle lies in this cell or a later one:
+        // the earlier cells of the stencil hold no partner (half stencil).
+        if (cell_ordered && c < ci) continue;
         for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
           const std::uint32_t j = order[k];
           if (j <= i || is_tracked(p, j)) continue;
@@ -249,6 +272,7 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
           const double cut = ri + p.radius[j] + skin;
           if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
         }
+      }
       // Ascending partner order: deterministic and cache-friendly.
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
       count[i] = static_cast<std::uint32_t>(out.size() - before);
