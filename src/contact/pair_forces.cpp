@@ -145,48 +145,50 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], chunk, own,
                       static_cast<std::uint32_t>(n), Sink<6>{});
   } else {
-    // Thread t owns particles [lo, hi) and adds to them directly. Partners
-    // are always later (j > i), so only partners beyond hi belong to later
-    // threads: those go to a thread buffer over the band [hi, max j], which
-    // the spatial sort keeps to about one layer of cells. The buffers are
-    // then added in thread order: bitwise reproducible for a thread count.
+    // Block q holds particles [lo, hi) and its pairs add to them directly.
+    // Partners are always later (j > i), so only partners beyond hi belong
+    // to later blocks: those go to the block's buffer over the band
+    // [hi, max j], which the spatial sort keeps to about one layer of cells.
+    // The buffers are then added in block order: bitwise reproducible for a
+    // thread count.
+    // Blocks of equal pair counts, not particle counts: the pair work is
+    // what is split (equal particle blocks left one thread 20 % more pairs
+    // at R = 1 and the other waiting). They depend on the list and the
+    // thread count only: reproducible. Set before the parallel region (no
+    // extra barrier per step); block b goes to thread b mod T, so the result
+    // stands even if the runtime grants fewer threads.
+    const int blocks = nthreads;
+    if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
+    band_.assign(blocks, 0);
+    split_.assign(blocks + 1, 0);
+    const std::uint64_t npairs = list.first[n];
+    for (int q = 1; q < blocks; ++q) {
+      const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / blocks);
+      const auto at = std::lower_bound(list.first.begin(),
+                                       list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
+      split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
+    }
+    split_[blocks] = static_cast<std::uint32_t>(n);
 #pragma omp parallel num_threads(nthreads)
     {
-      const int t = omp_get_thread_num();
       const int T = omp_get_num_threads();
-      // Blocks of equal pair counts, not particle counts: the pair work is
-      // what is split (equal particle blocks left one thread 20 % more
-      // pairs at R = 1 and the other waiting). It depends on the list and
-      // the thread count only: reproducible.
-#pragma omp single
-      {
-        if (static_cast<int>(buffers_.size()) != T) buffers_.assign(T, {});
-        band_.assign(T, 0);
-        split_.assign(T + 1, 0);
-        const std::uint64_t npairs = list.first[n];
-        for (int q = 1; q < T; ++q) {
-          const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / T);
-          const auto at = std::lower_bound(list.first.begin(),
-                                           list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
-          split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
-        }
-        split_[T] = static_cast<std::uint32_t>(n);
-      }
-      const std::uint32_t lo = split_[t], hi = split_[t + 1];
-      const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
-      std::uint32_t max_j = 0;
-      for (std::uint32_t k = k0; k < k1; ++k) max_j = std::max(max_j, list.partner[k]);
-      const std::size_t band = max_j >= hi && k1 > k0 ? max_j - hi + 1 : 0;
-      band_[t] = band;
-      auto& buf = buffers_[t];
-      buf.assign(6 * band, 0.0);
-      double* b = buf.data();
-      const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
       ChunkForces chunk;
-      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
+      for (int q = omp_get_thread_num(); q < blocks; q += T) {
+        const std::uint32_t lo = split_[q], hi = split_[q + 1];
+        const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
+        std::uint32_t max_j = 0;
+        for (std::uint32_t k = k0; k < k1; ++k) max_j = std::max(max_j, list.partner[k]);
+        const std::size_t band = max_j >= hi && k1 > k0 ? max_j - hi + 1 : 0;
+        band_[q] = band;
+        auto& buf = buffers_[q];
+        buf.assign(6 * band, 0.0);
+        double* b = buf.data();
+        const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
+        bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
+      }
 #pragma omp barrier
 #pragma omp single
-      for (int q = 0; q < T; ++q) {
+      for (int q = 0; q < blocks; ++q) {
         const std::size_t h = split_[q + 1];
         const double* bq = buffers_[q].data();
         for (std::size_t m = 0; m < band_[q]; ++m) {

@@ -215,15 +215,15 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
     std::vector<std::uint32_t> fillp(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order[fillp[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
-  bool permuted = false;
-  if (settings_.spatial_sort) {
+  // Particle index order is cell order already (or becomes it by the sort).
+  const bool in_cell_order = !permuted_order(order);
+  const bool permuted = settings_.spatial_sort && !in_cell_order;
+  if (permuted) {
     // 4. Spatial sort: particles of a cell become contiguous in memory.
-    for (std::size_t k = 0; k < n && !permuted; ++k) permuted = order[k] != k;
-    if (permuted) {
-      p.permute(order);
-      for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
-    }
+    p.permute(order);
+    for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
   }
+  const bool cell_ordered = settings_.spatial_sort || in_cell_order;
   // cell contents: order[cell_start[c] .. cell_start[c+1])
 
   const auto index_of_tag = make_index_of_tag(p);
@@ -231,8 +231,6 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   buckets.fill(n, saved, index_of_tag);
 
   // 5. Bulk half list, i < j, neither an intruder, not both prescribed.
-  // Particle index order is cell order when sorted (or already in order).
-  const bool cell_ordered = settings_.spatial_sort || !permuted_order(order);
   const int nthreads = threads_for(n);
   std::vector<std::vector<std::uint32_t>> part_partner(nthreads);
   std::vector<std::uint32_t> count(n, 0);
