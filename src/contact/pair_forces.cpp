@@ -81,6 +81,27 @@ void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint
   }
 }
 
+// The leading edge of the partner stream: a particle's data is first read
+// (and its force sums first written) as the partner of an owner about one
+// layer of cells earlier. At R = 3 these first touches miss the caches;
+// they are prefetched a little ahead of the largest partner seen so far.
+constexpr std::uint32_t kFrontLead = 64;  // particles
+struct FrontPrefetch {
+  std::uint32_t next = 0;
+  void advance(const Particles& p, std::uint32_t jmax, std::uint32_t n) {
+    const std::uint32_t to = std::min(n, jmax + kFrontLead);
+    const double* rd[11] = {p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
+                            p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
+                            p.radius.data(), p.inv_mass_contact.data()};
+    const double* wr[6] = {p.fx.data(), p.fy.data(), p.fz.data(),
+                           p.tx.data(), p.ty.data(), p.tz.data()};
+    for (; next < to; next += 8) {
+      for (const double* a : rd) __builtin_prefetch(a + next);
+      for (const double* a : wr) __builtin_prefetch(a + next, 1);
+    }
+  }
+};
+
 // Where pair forces are added: six arrays (f, t), element i at a[c][i * Stride]
 // (the particles' own arrays: 1; a thread's band buffer: 6, interleaved).
 template <std::size_t Stride>
@@ -100,9 +121,18 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
                 ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far) {
   const bool uniform = materials.size() == 1;
+  const auto n = static_cast<std::uint32_t>(p.size());
+  FrontPrefetch front;
+  front.next = k0 < k1 ? list.owner[k0] : n;
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
+    {
+      std::uint32_t jmax = 0;
+      const std::uint32_t* pj = list.partner.data() + c0;
+      for (std::uint32_t q = 0; q < m; ++q) jmax = std::max(jmax, pj[q]);
+      front.advance(p, jmax, n);
+    }
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
