@@ -130,7 +130,12 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     if (ckpt_every && next % ckpt_every == 0 && next < total) sim.rebuild_next_step = true;
     const auto t0 = std::chrono::steady_clock::now();
     sim.record_intruder_contacts = cell.phase() >= 2;  // the step may end in phase 3
-    cell.step();
+    // Steps that nobody observes are fused with the next (Simulation::step):
+    // a step ends synchronised where it is sampled, snapshotted or
+    // checkpointed, and at the end.
+    const bool observed = (sample_every && next % sample_every == 0) || micro.observes(next) ||
+                          (ckpt_every && next % ckpt_every == 0) || next >= total;
+    cell.step(observed);
     const int ph = cell.phase();
     if (ph == 3) {
       ++measure_steps;

@@ -86,6 +86,16 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   controller_ = {scales_.controller_gain, c.flow.shear_rate, c.u0(),
                  c.controller.exclusion_radius * scales_.d_i, {0, 0, 0}};
   sim_.post_force = [this](integrate::Simulation& s) { post_force(s); };
+  // The stabilising force acts on bed particles only (fully free): it is
+  // applied in the force sweep, range by range, as the contact forces of a
+  // range are complete. Its centre is the intruder's, which moves only
+  // after post_force.
+  sim_.local_force = [this](integrate::Simulation& s, std::uint32_t lo, std::uint32_t hi) {
+    auto ctl = controller_;
+    const auto& p = s.particles;
+    ctl.centre = {p.x[intruder_], p.y[intruder_], p.z[intruder_]};
+    ctl.apply_range(s.particles, s.box, lo, hi);
+  };
   sim_.on_reorder = [this](integrate::Simulation&) { refresh_indices(); };
   refresh_indices();
 }
@@ -297,15 +307,12 @@ void ShearCell::post_force(integrate::Simulation& s) {
   for (auto i : top_) { p.vz[i] = walls_.velocity; p.vx[i] = g0 * h + u0; }
   for (auto i : bottom_) { p.vz[i] = -walls_.velocity; p.vx[i] = -g0 * h + u0; }
 
-  auto ctl = controller_;
-  ctl.centre = {p.x[I], p.y[I], p.z[I]};
-  ctl.apply(p, s.box);
-
   if (spec_.intruder.motion == io::IntruderMotion::SpringZ)
     p.fz[I] += -spec_.intruder.spring_stiffness * p.z[I];
 }
 
 ShearCell::WallLeaks ShearCell::wall_leaks() const {
+  require_synchronised("wall_leaks");
   const auto& p = sim_.particles;
   const double h = walls_.half_gap, outer = h + 1.9 * scales_.d;
   WallLeaks w;
@@ -318,13 +325,24 @@ ShearCell::WallLeaks ShearCell::wall_leaks() const {
   return w;
 }
 
-void ShearCell::step() {
+void ShearCell::step(bool sync) {
   // The walls' half-gap advances with the drift that is about to happen.
   walls_.half_gap += walls_.velocity * sim_.dt;
-  sim_.step();
+  sim_.step(sync);
+}
+
+void ShearCell::advance(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step(s + 1 == steps);
+}
+
+void ShearCell::require_synchronised(const char* what) const {
+  if (!sim_.synchronised())
+    throw std::logic_error(std::string("ShearCell::") + what +
+                           ": the state is between fused steps (step(false)); end with step(true)");
 }
 
 measure::Sample ShearCell::sample() const {
+  require_synchronised("sample");
   const auto& p = sim_.particles;
   measure::Sample s;
   s.time = static_cast<double>(sim_.step_count) * sim_.dt;
@@ -379,6 +397,7 @@ constexpr char kMagic[16] = "GRANLIFT-CKPT-1";
 void ShearCell::write_checkpoint(const std::string& path,
                                  const std::vector<measure::Sample>& samples,
                                  const std::string& extra) const {
+  require_synchronised("write_checkpoint");
   nlohmann::json h;
   h["case"] = io::case_to_json(spec_);
   h["version"] = GRANLIFT_VERSION;

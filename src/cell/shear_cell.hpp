@@ -52,7 +52,12 @@ class ShearCell {
   std::uint64_t total_steps() const;
 
   // Advances one time step with all boundary conditions and controllers.
-  void step();
+  // With sync = false the step is fused with the start of the next one
+  // (Simulation::step): faster, but nothing may observe the cell until a
+  // step with sync = true; sample() and write_checkpoint() refuse to.
+  void step(bool sync = true);
+  // `steps` steps, all fused but the last.
+  void advance(std::uint64_t steps);
 
   // Bed particles whose centres are among the wall particles (|z| between
   // the inner layer's plane h and h + 1.9 d) and beyond both layers (leaked
@@ -79,6 +84,7 @@ class ShearCell {
   void build_bed_and_walls();
   void refresh_indices();
   void post_force(integrate::Simulation& s);
+  void require_synchronised(const char* what) const;
 
   io::CaseSpec spec_;
   CellScales scales_;

@@ -155,7 +155,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     auto& sim = cell.sim();
     if (o->from.empty()) {
       sim.setup();
-      for (long k = 0; k < o->warmup + 40; ++k) cell.step();
+      cell.advance(o->warmup + 40);
     } else {
       std::vector<measure::Sample> samples;
       try {
@@ -181,7 +181,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       for (int r = 0; r < o->repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
-        for (long k = 0; k < o->steps; ++k) cell.step();
+        cell.advance(o->steps);
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // Process CPU time (all threads): robust to other jobs on the machine.
         const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;

@@ -63,7 +63,7 @@ void add_info_command(CLI::App& app, CommandContext& ctx) {
     std::cout << fmt::format("  memory             ~{:.0f} MB\n", mem / 1e6);
     if (o->timing_steps > 0) {
       const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < o->timing_steps; ++k) cell.step();
+      cell.advance(o->timing_steps);
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = o->timing_steps * n.total / el;
       std::cout << fmt::format("  speed              {:.3g} particle-steps/s on {} threads ({} steps timed, "

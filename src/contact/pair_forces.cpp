@@ -116,10 +116,19 @@ struct Sink {
 // it), whose sums are kept in registers meanwhile; every sum is still taken
 // in pair order.
 // With kFar false every partner is below hi (one thread owns all).
+// Particles [from, hi) are handed to `finish` (if set) as soon as their sums
+// are complete: all their pairs lie in [k0, k1) and every pair of an owner
+// at or below a particle is done once the sweep has passed that owner.
 template <bool kFar>
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far) {
+                ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far,
+                std::uint32_t from, const RangeFn* finish) {
+  std::uint32_t done = from;  // particles below it are finished (or not ours to finish)
+  const auto finish_below = [&](std::uint32_t upto) {
+    if (finish && upto > done) (*finish)(done, upto);
+    done = std::max(done, upto);
+  };
   const bool uniform = materials.size() == 1;
   const auto n = static_cast<std::uint32_t>(p.size());
   FrontPrefetch front;
@@ -158,79 +167,21 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
       sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
       sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
     }
+    if (c0 + m < k1) finish_below(list.owner[c0 + m]);
   }
+  finish_below(hi);
 }
 
 }  // namespace
 
 void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& list,
                             const MaterialTable& materials, double dt,
-                            std::vector<IntruderContact>* contacts) {
+                            std::vector<IntruderContact>* contacts, const RangeFn* finish) {
   const std::size_t n = p.size();
   const int nthreads = threads_for(n);
-  const Sink<1> own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}};
-  if (nthreads == 1) {
-    // One thread: accumulate straight into the particle arrays.
-    ChunkForces chunk;
-    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], chunk, own,
-                      static_cast<std::uint32_t>(n), Sink<6>{});
-  } else {
-    // Block q holds particles [lo, hi) and its pairs add to them directly.
-    // Partners are always later (j > i), so only partners beyond hi belong
-    // to later blocks: those go to the block's buffer over the band
-    // [hi, max j], which the spatial sort keeps to about one layer of cells.
-    // The buffers are then added in block order: bitwise reproducible for a
-    // thread count.
-    // Blocks of equal pair counts, not particle counts: the pair work is
-    // what is split (equal particle blocks left one thread 20 % more pairs
-    // at R = 1 and the other waiting). They depend on the list and the
-    // thread count only: reproducible. Set before the parallel region (no
-    // extra barrier per step); block b goes to thread b mod T, so the result
-    // stands even if the runtime grants fewer threads.
-    const int blocks = nthreads;
-    if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
-    band_.assign(blocks, 0);
-    split_.assign(blocks + 1, 0);
-    const std::uint64_t npairs = list.first[n];
-    for (int q = 1; q < blocks; ++q) {
-      const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / blocks);
-      const auto at = std::lower_bound(list.first.begin(),
-                                       list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
-      split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
-    }
-    split_[blocks] = static_cast<std::uint32_t>(n);
-#pragma omp parallel num_threads(nthreads)
-    {
-      const int T = omp_get_num_threads();
-      ChunkForces chunk;
-      for (int q = omp_get_thread_num(); q < blocks; q += T) {
-        const std::uint32_t lo = split_[q], hi = split_[q + 1];
-        const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
-        std::uint32_t max_j = 0;
-        for (std::uint32_t k = k0; k < k1; ++k) max_j = std::max(max_j, list.partner[k]);
-        const std::size_t band = max_j >= hi && k1 > k0 ? max_j - hi + 1 : 0;
-        band_[q] = band;
-        auto& buf = buffers_[q];
-        buf.assign(6 * band, 0.0);
-        double* b = buf.data();
-        const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
-        bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far);
-      }
-#pragma omp barrier
-#pragma omp single
-      for (int q = 0; q < blocks; ++q) {
-        const std::size_t h = split_[q + 1];
-        const double* bq = buffers_[q].data();
-        for (std::size_t m = 0; m < band_[q]; ++m) {
-          const std::size_t i = h + m;
-          p.fx[i] += bq[6 * m]; p.fy[i] += bq[6 * m + 1]; p.fz[i] += bq[6 * m + 2];
-          p.tx[i] += bq[6 * m + 3]; p.ty[i] += bq[6 * m + 4]; p.tz[i] += bq[6 * m + 5];
-        }
-      }
-    }
-  }
 
-  // Intruder pairs: few, serial, recorded one by one.
+  // Intruder pairs first: few, serial, recorded one by one. Their forces
+  // on bed particles are then in before the sweep finishes any particle.
   PairForce f;
   for (std::size_t k = 0; k < list.tracked_i.size(); ++k) {
     const std::uint32_t i = list.tracked_i[k], j = list.tracked_j[k];
@@ -246,6 +197,78 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       const double r = std::sqrt(s.dx * s.dx + s.dy * s.dy + s.dz * s.dz);
       contacts->push_back({p.tag[i], p.tag[j], s.dx / r, s.dy / r, s.dz / r, f.fx, f.fy, f.fz,
                            f.fn, f.overlap, f.ft_spring});
+    }
+  }
+
+  const Sink<1> own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}};
+  if (nthreads == 1) {
+    // One thread: accumulate straight into the particle arrays.
+    ChunkForces chunk;
+    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], chunk, own,
+                      static_cast<std::uint32_t>(n), Sink<6>{}, 0, finish);
+    return;
+  }
+  // Block q holds particles [lo, hi) and its pairs add to them directly.
+  // Partners are always later (j > i), so only partners beyond hi belong to
+  // later blocks: those go to the block's buffer over the band [hi, reach),
+  // which the spatial sort keeps to about one layer of cells. The buffers
+  // are then added in block order: bitwise reproducible for a thread count.
+  // Blocks of equal pair counts, not particle counts: the pair work is what
+  // is split (equal particle blocks left one thread 20 % more pairs at R = 1
+  // and the other waiting). They depend on the list and the thread count
+  // only: reproducible. Set before the parallel region (no extra barrier per
+  // step); block b goes to thread b mod T, so the result stands even if the
+  // runtime grants fewer threads.
+  const int blocks = nthreads;
+  if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
+  band_.assign(blocks, 0);
+  split_.assign(blocks + 1, 0);
+  reach_.assign(blocks, 0);
+  const std::uint64_t npairs = list.first[n];
+  for (int q = 1; q < blocks; ++q) {
+    const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / blocks);
+    const auto at = std::lower_bound(list.first.begin(),
+                                     list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
+    split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
+  }
+  split_[blocks] = static_cast<std::uint32_t>(n);
+  for (int q = 0; q < blocks; ++q) {
+    const std::uint32_t lo = split_[q], hi = split_[q + 1];
+    if (hi > lo && list.reach[hi - 1] > hi) band_[q] = list.reach[hi - 1] - hi;
+    // Particles of block q below reach_[q] are partners of earlier blocks:
+    // read by those and given their buffered sums, they are finished only
+    // once all blocks are done.
+    reach_[q] = lo > 0 ? std::min(hi, std::max(lo, list.reach[lo - 1])) : lo;
+  }
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int T = omp_get_num_threads();
+    ChunkForces chunk;
+    for (int q = omp_get_thread_num(); q < blocks; q += T) {
+      const std::uint32_t lo = split_[q], hi = split_[q + 1];
+      const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
+      auto& buf = buffers_[q];
+      buf.assign(6 * band_[q], 0.0);
+      double* b = buf.data();
+      const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
+      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far, reach_[q],
+                       finish);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int q = 0; q < blocks; ++q) {
+        const std::size_t h = split_[q + 1];
+        const double* bq = buffers_[q].data();
+        for (std::size_t m = 0; m < band_[q]; ++m) {
+          const std::size_t i = h + m;
+          p.fx[i] += bq[6 * m]; p.fy[i] += bq[6 * m + 1]; p.fz[i] += bq[6 * m + 2];
+          p.tx[i] += bq[6 * m + 3]; p.ty[i] += bq[6 * m + 4]; p.tz[i] += bq[6 * m + 5];
+        }
+      }
+      if (finish)
+        for (int q = 0; q < blocks; ++q)
+          if (reach_[q] > split_[q]) (*finish)(split_[q], reach_[q]);
     }
   }
 }

@@ -5,6 +5,7 @@
 // thread's block go to a private buffer that is added in a fixed order, so
 // a run is bitwise reproducible for a given thread count.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "contact/hertz_mindlin.hpp"
@@ -47,15 +48,24 @@ struct IntruderContact {
   double ft_spring;   // tangential spring force magnitude after the Coulomb limit, N
 };
 
+// Called with particle ranges [lo, hi) whose contact sums are complete
+// (each particle once per compute; ranges of different threads concurrently).
+using RangeFn = std::function<void(std::uint32_t lo, std::uint32_t hi)>;
+
 class ContactForces {
  public:
   // Adds contact forces and torques to p.f*, p.t*. Intruder contacts are
-  // appended to `contacts` if it is not null.
+  // appended to `contacts` if it is not null. If `finish` is given, every
+  // particle is handed to it once its sums are complete, while the sweep
+  // goes on: it may change that particle's state (kick, drift) but no
+  // other's.
   void compute(Particles& p, const Box& box, neighbor::VerletList& list,
                const MaterialTable& materials, double dt,
-               std::vector<IntruderContact>* contacts = nullptr);
+               std::vector<IntruderContact>* contacts = nullptr,
+               const RangeFn* finish = nullptr);
 
  private:
+  std::vector<std::uint32_t> reach_;           // block q finishes [reach_[q], split_[q+1]) itself
   std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle of its band (f, t)
   std::vector<std::size_t> band_;              // per thread: particles in its band beyond its range
   std::vector<std::uint32_t> split_;           // thread t owns particles [split_[t], split_[t+1])

@@ -19,23 +19,35 @@ struct StreamwiseController {
   double exclusion_radius = 0; // m
   Vec3 centre;                 // intruder centre
 
+  // All particles (threads split them).
   void apply(Particles& p, const Box& box) const {
-    drive(p.size(), box, p.kind.data(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(),
+    const auto n = static_cast<std::uint32_t>(p.size());
+    const int T = threads_for(n);
+#pragma omp parallel for schedule(static) num_threads(T)
+    for (int t = 0; t < T; ++t)
+      apply_range(p, box, static_cast<std::uint32_t>(std::uint64_t{n} * t / T),
+                  static_cast<std::uint32_t>(std::uint64_t{n} * (t + 1) / T));
+  }
+  // Particles [lo, hi) only, on the calling thread: the force sweep hands
+  // over each range as its contact forces are complete.
+  void apply_range(Particles& p, const Box& box, std::uint32_t lo, std::uint32_t hi) const {
+    drive(lo, hi, box, p.kind.data(), p.x.data(), p.y.data(), p.z.data(), p.vx.data(),
           p.fx.data());
   }
 
  private:
   // Raw restrict pointers and a select instead of branches: the loop vectorises.
-  void drive(std::size_t n, const Box& box, const std::uint8_t* __restrict kind,
-             const double* __restrict x, const double* __restrict y, const double* __restrict z,
+  void drive(std::uint32_t lo, std::uint32_t hi, const Box& box,
+             const std::uint8_t* __restrict kind, const double* __restrict x,
+             const double* __restrict y, const double* __restrict z,
              const double* __restrict vx, double* __restrict fx) const {
     const double r2 = exclusion_radius * exclusion_radius;
     const double Lx = box.length(0), Ly = box.length(1);
     const bool px = box.periodic[0], py = box.periodic[1];
     const double cx = centre.x, cy = centre.y, cz = centre.z;
     const double k = gain, g = shear_rate, u0 = offset_velocity;
-#pragma omp parallel for simd schedule(static) num_threads(threads_for(n))
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp simd
+    for (std::uint32_t i = lo; i < hi; ++i) {
       const double dx = Box::minimum_image(x[i] - cx, Lx, px);
       const double dy = Box::minimum_image(y[i] - cy, Ly, py);
       const double dz = z[i] - cz;

@@ -4,14 +4,6 @@
 
 namespace granlift::integrate {
 
-void Simulation::compute_forces() {
-  // The force sums were cleared by initial_integrate.
-  intruder_contacts.clear();
-  contact_forces.compute(particles, box, neighbors, materials, dt,
-                         record_intruder_contacts ? &intruder_contacts : nullptr);
-  if (post_force) post_force(*this);
-}
-
 void Simulation::setup(bool compute_initial_forces) {
   if (neighbors.build(particles, box, time) && on_reorder) on_reorder(*this);
   if (compute_initial_forces) {
@@ -25,21 +17,37 @@ void Simulation::setup(bool compute_initial_forces) {
                            record_intruder_contacts ? &intruder_contacts : nullptr);
     neighbors.history = h;
     neighbors.tracked_history = th;
+    if (local_force) local_force(*this, 0, static_cast<std::uint32_t>(particles.size()));
     if (post_force) post_force(*this);
   }
   ready_ = true;
+  advanced_ = false;
 }
 
-void Simulation::step() {
+void Simulation::step(bool sync) {
   if (!ready_) setup();
-  initial_integrate(particles, dt);
+  // After a fused step the first half kick and drift are already done.
+  if (!advanced_) initial_integrate(particles, dt);
   time += dt;
   if (rebuild_next_step || neighbors.needs_rebuild(particles, time)) {
     rebuild_next_step = false;
     if (neighbors.build(particles, box, time) && on_reorder) on_reorder(*this);
   }
-  compute_forces();
-  final_integrate(particles, dt);
+  intruder_contacts.clear();
+  // What happens to a particle once its contact forces are complete: the
+  // local forces; in a fused step also its kicks and drift (free
+  // particles; the prescribed ones wait for post_force).
+  const contact::RangeFn finish = [this, sync](std::uint32_t lo, std::uint32_t hi) {
+    if (local_force) local_force(*this, lo, hi);
+    if (!sync) finish_free(particles, dt, lo, hi);
+  };
+  contact_forces.compute(particles, box, neighbors, materials, dt,
+                         record_intruder_contacts ? &intruder_contacts : nullptr,
+                         (local_force || !sync) ? &finish : nullptr);
+  if (post_force) post_force(*this);
+  if (sync) final_integrate(particles, dt);
+  else finish_prescribed(particles, dt);
+  advanced_ = !sync;
   ++step_count;
 }
 

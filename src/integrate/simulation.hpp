@@ -26,8 +26,15 @@ class Simulation {
   double time = 0.0;
   std::uint64_t step_count = 0;
 
-  // Called after contact forces each step; may add forces/torques and
-  // constrain velocities.
+  // Called with particle ranges [lo, hi) whose contact forces of the step
+  // are complete (from the force sweep's threads, concurrently for disjoint
+  // ranges): adds per-particle external forces that depend only on that
+  // particle's state and on prescribed bodies (the streamwise controller).
+  std::function<void(Simulation&, std::uint32_t lo, std::uint32_t hi)> local_force;
+  // Called after contact and local forces each step, before the second half
+  // kick; may add forces/torques and constrain velocities of particles with
+  // a prescribed DOF (walls, intruders). After a step(false) sweep the fully
+  // free particles have already moved on: post_force must not use them.
   std::function<void(Simulation&)> post_force;
   // Called after a rebuild that permuted particles (indices changed).
   std::function<void(Simulation&)> on_reorder;
@@ -42,14 +49,29 @@ class Simulation {
   // checkpoint written right after such a step resumes bitwise: the resumed
   // run rebuilds from the same positions in the same order.
   bool rebuild_next_step = false;
-  void step();
+  // One step. With sync = false the step is fused with the start of the
+  // next: each free particle gets its final half kick, the next step's
+  // first half kick and its drift as soon as its forces are complete, while
+  // its state is still in cache. The state is then between steps (positions
+  // of the next step, half-step velocities, cleared forces) until a step
+  // with sync = true; nothing may observe particles meanwhile. Bitwise the
+  // same trajectory either way.
+  void step(bool sync = true);
+  // `steps` steps, each observable (synchronised).
   void run(std::uint64_t steps) {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
+  // `steps` steps, fused but for the last: the fast way through a stretch
+  // nobody observes.
+  void advance(std::uint64_t steps) {
+    for (std::uint64_t s = 0; s < steps; ++s) step(s + 1 == steps);
+  }
+  // False between a step(false) and the next step(true).
+  bool synchronised() const { return !advanced_; }
 
  private:
-  void compute_forces();
   bool ready_ = false;
+  bool advanced_ = false;  // a fused step ended: the next step's drift is done
 };
 
 }  // namespace granlift::integrate

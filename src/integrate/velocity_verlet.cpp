@@ -5,53 +5,83 @@
 namespace granlift::integrate {
 
 namespace {
-// Half kick of the integrated degrees of freedom (and, with drift, the
-// position update and the clearing of the force sums for the coming force
-// evaluation: one pass over memory instead of two); prescribed ones keep
-// their velocity. Raw restrict pointers and selects instead of branches, so
-// that the loop vectorises.
-void kick_and_drift(std::size_t n, int threads, double half, double dt, bool drift,
-                    const std::uint8_t* __restrict dof, const double* __restrict mass,
-                    const double* __restrict inertia, double* __restrict vx,
-                    double* __restrict vy, double* __restrict vz, double* __restrict wx,
-                    double* __restrict wy, double* __restrict wz, double* __restrict fx,
-                    double* __restrict fy, double* __restrict fz,
-                    double* __restrict tx, double* __restrict ty,
-                    double* __restrict tz, double* __restrict x, double* __restrict y,
-                    double* __restrict z) {
-#pragma omp parallel for simd schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned d = dof[i];
-    const double a = half / mass[i];
-    const double b = half / inertia[i];
-    const double ux = (d & kDofTx) ? vx[i] + a * fx[i] : vx[i];
-    const double uy = (d & kDofTy) ? vy[i] + a * fy[i] : vy[i];
-    const double uz = (d & kDofTz) ? vz[i] + a * fz[i] : vz[i];
-    vx[i] = ux; vy[i] = uy; vz[i] = uz;
-    wx[i] = (d & kDofRx) ? wx[i] + b * tx[i] : wx[i];
-    wy[i] = (d & kDofRy) ? wy[i] + b * ty[i] : wy[i];
-    wz[i] = (d & kDofRz) ? wz[i] + b * tz[i] : wz[i];
-    if (drift) {
-      x[i] += dt * ux;
-      y[i] += dt * uy;
-      z[i] += dt * uz;
-      fx[i] = fy[i] = fz[i] = 0.0;
-      tx[i] = ty[i] = tz[i] = 0.0;
-    }
+// The particle arrays the kicks touch, as raw restrict pointers: through the
+// Particles vectors GCC 12 would not vectorise these loops.
+struct State {
+  const std::uint8_t* __restrict dof;
+  const double* __restrict mass;
+  const double* __restrict inertia;
+  double* __restrict vx; double* __restrict vy; double* __restrict vz;
+  double* __restrict wx; double* __restrict wy; double* __restrict wz;
+  double* __restrict fx; double* __restrict fy; double* __restrict fz;
+  double* __restrict tx; double* __restrict ty; double* __restrict tz;
+  double* __restrict x; double* __restrict y; double* __restrict z;
+};
+State state(Particles& p) {
+  return {p.dof.data(), p.mass.data(), p.inertia.data(), p.vx.data(), p.vy.data(),
+          p.vz.data(),  p.wx.data(),   p.wy.data(),      p.wz.data(), p.fx.data(),
+          p.fy.data(),  p.fz.data(),   p.tx.data(),      p.ty.data(), p.tz.data(),
+          p.x.data(),   p.y.data(),    p.z.data()};
+}
+
+// One particle: `kicks` half kicks (1 or 2) of its free DOFs with the same
+// force, then (if drift) x += dt v and F = T = 0. Selects instead of
+// branches, so that the loops over it vectorise. Every path of the step goes
+// through this one function: the fused and separate passes round alike.
+template <int kicks, bool drift>
+inline void advance_one(const State& s, std::size_t i, double half, double dt) {
+  const unsigned d = s.dof[i];
+  const double a = half / s.mass[i];
+  const double b = half / s.inertia[i];
+  double ux = s.vx[i], uy = s.vy[i], uz = s.vz[i];
+  double ox = s.wx[i], oy = s.wy[i], oz = s.wz[i];
+  for (int k = 0; k < kicks; ++k) {
+    ux = (d & kDofTx) ? ux + a * s.fx[i] : ux;
+    uy = (d & kDofTy) ? uy + a * s.fy[i] : uy;
+    uz = (d & kDofTz) ? uz + a * s.fz[i] : uz;
+    ox = (d & kDofRx) ? ox + b * s.tx[i] : ox;
+    oy = (d & kDofRy) ? oy + b * s.ty[i] : oy;
+    oz = (d & kDofRz) ? oz + b * s.tz[i] : oz;
+  }
+  s.vx[i] = ux; s.vy[i] = uy; s.vz[i] = uz;
+  s.wx[i] = ox; s.wy[i] = oy; s.wz[i] = oz;
+  if (drift) {
+    s.x[i] += dt * ux;
+    s.y[i] += dt * uy;
+    s.z[i] += dt * uz;
+    s.fx[i] = s.fy[i] = s.fz[i] = 0.0;
+    s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
   }
 }
 
-void step_half(Particles& p, double dt, bool drift) {
+template <int kicks, bool drift>
+void advance_all(Particles& p, double dt) {
   const std::size_t n = p.size();
-  kick_and_drift(n, threads_for(n), 0.5 * dt, dt, drift, p.dof.data(), p.mass.data(),
-                 p.inertia.data(), p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(),
-                 p.wy.data(), p.wz.data(), p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(),
-                 p.ty.data(), p.tz.data(), p.x.data(), p.y.data(), p.z.data());
+  const State s = state(p);
+  const double half = 0.5 * dt;
+#pragma omp parallel for simd schedule(static) num_threads(threads_for(n))
+  for (std::size_t i = 0; i < n; ++i) advance_one<kicks, drift>(s, i, half, dt);
 }
 }  // namespace
 
-void initial_integrate(Particles& p, double dt) { step_half(p, dt, true); }
+void initial_integrate(Particles& p, double dt) { advance_all<1, true>(p, dt); }
 
-void final_integrate(Particles& p, double dt) { step_half(p, dt, false); }
+void final_integrate(Particles& p, double dt) { advance_all<1, false>(p, dt); }
+
+void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
+  const State s = state(p);
+  const double half = 0.5 * dt;
+  // The final kick of this step and the first of the next use the same
+  // force: two kicks, then the drift.
+  for (std::size_t i = lo; i < hi; ++i)
+    if (s.dof[i] == kDofAll) advance_one<2, true>(s, i, half, dt);
+}
+
+void finish_prescribed(Particles& p, double dt) {
+  const State s = state(p);
+  const double half = 0.5 * dt;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i)
+    if (s.dof[i] != kDofAll) advance_one<2, true>(s, i, half, dt);
+}
 
 }  // namespace granlift::integrate

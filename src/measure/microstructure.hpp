@@ -44,6 +44,11 @@ class Microstructure {
                   const std::vector<contact::IntruderContact>& contacts);
   // A snapshot now if `step` is on the snapshot grid (also used for step 0).
   void maybe_snapshot(std::uint64_t step, const Particles& p);
+  // Whether after_step reads the particles at `step` other than at sample
+  // steps (a snapshot): the step must then end synchronised.
+  bool observes(std::uint64_t step) const {
+    return s_.snapshot_every != 0 && step % s_.snapshot_every == 0;
+  }
   // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv.
   void write_outputs() const;
 

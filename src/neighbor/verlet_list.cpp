@@ -289,6 +289,12 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
       owner[k] = static_cast<std::uint32_t>(i);
       buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
     }
+  // Partners of an owner are sorted: its last is its largest.
+  reach.resize(n);
+  for (std::uint32_t i = 0, r = 0; i < n; ++i) {
+    if (first[i + 1] > first[i]) r = std::max(r, partner[first[i + 1] - 1] + 1);
+    reach[i] = r;
+  }
 
   // 6. Intruder pairs, searched over a stencil wide enough for its radius.
   tracked_i.clear();

@@ -71,6 +71,9 @@ class VerletList {
   std::vector<std::uint32_t> partner;
   std::vector<std::uint32_t> owner;  // i of bulk pair k (first[] inverted): flat pair loops
   std::vector<double> history;  // 3 per bulk pair: xi seen from i
+  // One past the largest partner of owners 0..i (0 if none): how far the
+  // pairs of particles up to i reach (threads split the pair loop by it).
+  std::vector<std::uint32_t> reach;
   // Pairs involving an intruder: (tracked_i[k], tracked_j[k]), i is the intruder.
   std::vector<std::uint32_t> tracked_i, tracked_j;
   std::vector<double> tracked_history;
