@@ -124,10 +124,16 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
                 ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far,
                 std::uint32_t from, const RangeFn* finish) {
-  std::uint32_t done = from;  // particles below it are finished (or not ours to finish)
-  const auto finish_below = [&](std::uint32_t upto) {
-    if (finish && upto > done) (*finish)(done, upto);
-    done = std::max(done, upto);
+  // Particles below `done` are finished (or not ours to finish). They are
+  // handed over in batches of at least kFinishBatch: few calls, and a
+  // batch's state is still in the first caches.
+  constexpr std::uint32_t kFinishBatch = 128;
+  std::uint32_t done = from;
+  const auto finish_below = [&](std::uint32_t upto, bool last) {
+    if (finish && upto > done && (last || upto - done >= kFinishBatch)) {
+      (*finish)(done, upto);
+      done = upto;
+    }
   };
   const bool uniform = materials.size() == 1;
   const auto n = static_cast<std::uint32_t>(p.size());
@@ -167,9 +173,9 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
       sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
       sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
     }
-    if (c0 + m < k1) finish_below(list.owner[c0 + m]);
+    if (c0 + m < k1) finish_below(list.owner[c0 + m], false);
   }
-  finish_below(hi);
+  finish_below(hi, true);
 }
 
 }  // namespace

@@ -72,9 +72,28 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   const State s = state(p);
   const double half = 0.5 * dt;
   // The final kick of this step and the first of the next use the same
-  // force: two kicks, then the drift.
-  for (std::size_t i = lo; i < hi; ++i)
-    if (s.dof[i] == kDofAll) advance_one<2, true>(s, i, half, dt);
+  // force: two kicks, then the drift. advance_one<2, true> for the free
+  // particles, written with selects (every store unconditional, the others
+  // keep their values) so that the loop vectorises.
+#pragma omp simd
+  for (std::size_t i = lo; i < hi; ++i) {
+    const bool on = s.dof[i] == kDofAll;
+    const double a = half / s.mass[i];
+    const double b = half / s.inertia[i];
+    double ux = s.vx[i], uy = s.vy[i], uz = s.vz[i];
+    double ox = s.wx[i], oy = s.wy[i], oz = s.wz[i];
+    for (int k = 0; k < 2; ++k) {
+      ux = ux + a * s.fx[i]; uy = uy + a * s.fy[i]; uz = uz + a * s.fz[i];
+      ox = ox + b * s.tx[i]; oy = oy + b * s.ty[i]; oz = oz + b * s.tz[i];
+    }
+    s.vx[i] = on ? ux : s.vx[i]; s.vy[i] = on ? uy : s.vy[i]; s.vz[i] = on ? uz : s.vz[i];
+    s.wx[i] = on ? ox : s.wx[i]; s.wy[i] = on ? oy : s.wy[i]; s.wz[i] = on ? oz : s.wz[i];
+    s.x[i] = on ? s.x[i] + dt * ux : s.x[i];
+    s.y[i] = on ? s.y[i] + dt * uy : s.y[i];
+    s.z[i] = on ? s.z[i] + dt * uz : s.z[i];
+    s.fx[i] = on ? 0.0 : s.fx[i]; s.fy[i] = on ? 0.0 : s.fy[i]; s.fz[i] = on ? 0.0 : s.fz[i];
+    s.tx[i] = on ? 0.0 : s.tx[i]; s.ty[i] = on ? 0.0 : s.ty[i]; s.tz[i] = on ? 0.0 : s.tz[i];
+  }
 }
 
 void finish_prescribed(Particles& p, double dt) {
