@@ -349,22 +349,41 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
   // relative displacement of any pair (M1 + M2); the streaming velocity
   // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).
   double m1 = 0.0, m2 = 0.0;  // squared
+  const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
+  const double* x0 = x0_.data(); const double* y0 = y0_.data(); const double* z0 = z0_.data();
 #pragma omp parallel num_threads(threads_for(n))
   {
-    double a1 = 0.0, a2 = 0.0;
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = p.x[i] - x0_[i] - (g * z0_[i] + u0) * dt;
-      const double dy = p.y[i] - y0_[i];
-      const double dz = p.z[i] - z0_[i];
+    // The top two, kept per vector lane without branches (a2 = max(a2,
+    // min(a1, d)), a1 = max(a1, d) is exact, ties included), so that the
+    // loop vectorises; the lanes and threads are then merged exactly.
+    constexpr int kLanes = 8;
+    double a1[kLanes] = {}, a2[kLanes] = {};
+    const int T = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+    std::size_t i = lo;
+    for (; i + kLanes <= hi; i += kLanes)
+#pragma omp simd
+      for (int l = 0; l < kLanes; ++l) {
+        const std::size_t k = i + l;
+        const double dx = x[k] - x0[k] - (g * z0[k] + u0) * dt;
+        const double dy = y[k] - y0[k];
+        const double dz = z[k] - z0[k];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        a2[l] = std::max(a2[l], std::min(a1[l], d2));
+        a1[l] = std::max(a1[l], d2);
+      }
+    for (; i < hi; ++i) {
+      const double dx = x[i] - x0[i] - (g * z0[i] + u0) * dt;
+      const double dy = y[i] - y0[i];
+      const double dz = z[i] - z0[i];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > a1) { a2 = a1; a1 = d2; }
-      else if (d2 > a2) a2 = d2;
+      a2[0] = std::max(a2[0], std::min(a1[0], d2));
+      a1[0] = std::max(a1[0], d2);
     }
 #pragma omp critical
-    {
-      if (a1 > m1) { m2 = std::max(m1, a2); m1 = a1; }
-      else m2 = std::max(m2, a1);
+    for (int l = 0; l < kLanes; ++l) {
+      if (a1[l] > m1) { m2 = std::max(m1, a2[l]); m1 = a1[l]; }
+      else m2 = std::max(m2, a1[l]);
     }
   }
   const double M = std::sqrt(m1) + std::sqrt(m2);
