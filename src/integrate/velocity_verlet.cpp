@@ -25,11 +25,12 @@ State state(Particles& p) {
 }
 
 // One particle: `kicks` half kicks (1 or 2) of its free DOFs with the same
-// force, then (if drift) x += dt v and F = T = 0. Selects instead of
-// branches, so that the loops over it vectorise. Every path of the step goes
-// through this one function: the fused and separate passes round alike.
+// force, then (if drift) x += dt v and F = T = 0; nothing if `on` is false.
+// Selects instead of branches, every store unconditional, so that the loops
+// over it vectorise. Every path of the step goes through this one function:
+// the fused and separate passes round alike.
 template <int kicks, bool drift>
-inline void advance_one(const State& s, std::size_t i, double half, double dt) {
+inline void advance_one(const State& s, std::size_t i, double half, double dt, bool on = true) {
   const unsigned d = s.dof[i];
   const double a = half / s.mass[i];
   const double b = half / s.inertia[i];
@@ -43,14 +44,14 @@ inline void advance_one(const State& s, std::size_t i, double half, double dt) {
     oy = (d & kDofRy) ? oy + b * s.ty[i] : oy;
     oz = (d & kDofRz) ? oz + b * s.tz[i] : oz;
   }
-  s.vx[i] = ux; s.vy[i] = uy; s.vz[i] = uz;
-  s.wx[i] = ox; s.wy[i] = oy; s.wz[i] = oz;
+  s.vx[i] = on ? ux : s.vx[i]; s.vy[i] = on ? uy : s.vy[i]; s.vz[i] = on ? uz : s.vz[i];
+  s.wx[i] = on ? ox : s.wx[i]; s.wy[i] = on ? oy : s.wy[i]; s.wz[i] = on ? oz : s.wz[i];
   if (drift) {
-    s.x[i] += dt * ux;
-    s.y[i] += dt * uy;
-    s.z[i] += dt * uz;
-    s.fx[i] = s.fy[i] = s.fz[i] = 0.0;
-    s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
+    s.x[i] = on ? s.x[i] + dt * ux : s.x[i];
+    s.y[i] = on ? s.y[i] + dt * uy : s.y[i];
+    s.z[i] = on ? s.z[i] + dt * uz : s.z[i];
+    s.fx[i] = on ? 0.0 : s.fx[i]; s.fy[i] = on ? 0.0 : s.fy[i]; s.fz[i] = on ? 0.0 : s.fz[i];
+    s.tx[i] = on ? 0.0 : s.tx[i]; s.ty[i] = on ? 0.0 : s.ty[i]; s.tz[i] = on ? 0.0 : s.tz[i];
   }
 }
 
@@ -72,28 +73,10 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   const State s = state(p);
   const double half = 0.5 * dt;
   // The final kick of this step and the first of the next use the same
-  // force: two kicks, then the drift. advance_one<2, true> for the free
-  // particles, written with selects (every store unconditional, the others
-  // keep their values) so that the loop vectorises.
+  // force: two kicks, then the drift; the particles with a prescribed DOF
+  // are left for finish_prescribed.
 #pragma omp simd
-  for (std::size_t i = lo; i < hi; ++i) {
-    const bool on = s.dof[i] == kDofAll;
-    const double a = half / s.mass[i];
-    const double b = half / s.inertia[i];
-    double ux = s.vx[i], uy = s.vy[i], uz = s.vz[i];
-    double ox = s.wx[i], oy = s.wy[i], oz = s.wz[i];
-    for (int k = 0; k < 2; ++k) {
-      ux = ux + a * s.fx[i]; uy = uy + a * s.fy[i]; uz = uz + a * s.fz[i];
-      ox = ox + b * s.tx[i]; oy = oy + b * s.ty[i]; oz = oz + b * s.tz[i];
-    }
-    s.vx[i] = on ? ux : s.vx[i]; s.vy[i] = on ? uy : s.vy[i]; s.vz[i] = on ? uz : s.vz[i];
-    s.wx[i] = on ? ox : s.wx[i]; s.wy[i] = on ? oy : s.wy[i]; s.wz[i] = on ? oz : s.wz[i];
-    s.x[i] = on ? s.x[i] + dt * ux : s.x[i];
-    s.y[i] = on ? s.y[i] + dt * uy : s.y[i];
-    s.z[i] = on ? s.z[i] + dt * uz : s.z[i];
-    s.fx[i] = on ? 0.0 : s.fx[i]; s.fy[i] = on ? 0.0 : s.fy[i]; s.fz[i] = on ? 0.0 : s.fz[i];
-    s.tx[i] = on ? 0.0 : s.tx[i]; s.ty[i] = on ? 0.0 : s.ty[i]; s.tz[i] = on ? 0.0 : s.tz[i];
-  }
+  for (std::size_t i = lo; i < hi; ++i) advance_one<2, true>(s, i, half, dt, s.dof[i] == kDofAll);
 }
 
 void finish_prescribed(Particles& p, double dt) {
