@@ -84,12 +84,13 @@ void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint
 // The leading edge of the partner stream: a particle's data is first read
 // (and its force sums first written) as the partner of an owner about one
 // layer of cells earlier. At R = 3 these first touches miss the caches;
-// they are prefetched a little ahead of the largest partner seen so far.
+// they are prefetched a little ahead of the furthest partner so far
+// (`reach`: one past it, VerletList::reach).
 constexpr std::uint32_t kFrontLead = 64;  // particles
 struct FrontPrefetch {
   std::uint32_t next = 0;
-  void advance(const Particles& p, std::uint32_t jmax, std::uint32_t n) {
-    const std::uint32_t to = std::min(n, jmax + kFrontLead);
+  void advance(const Particles& p, std::uint32_t reach, std::uint32_t n) {
+    const std::uint32_t to = std::min(n, reach + kFrontLead);
     const double* rd[11] = {p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
                             p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
                             p.radius.data(), p.inv_mass_contact.data()};
@@ -142,12 +143,7 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
-    {
-      std::uint32_t jmax = 0;
-      const std::uint32_t* pj = list.partner.data() + c0;
-      for (std::uint32_t q = 0; q < m; ++q) jmax = std::max(jmax, pj[q]);
-      front.advance(p, jmax, n);
-    }
+    front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
     const std::uint32_t* own = list.owner.data() + c0;

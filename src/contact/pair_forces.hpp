@@ -65,10 +65,11 @@ class ContactForces {
                const RangeFn* finish = nullptr);
 
  private:
-  std::vector<std::uint32_t> reach_;           // block q finishes [reach_[q], split_[q+1]) itself
-  std::vector<std::vector<double>> buffers_;  // per thread: 6 per particle of its band (f, t)
-  std::vector<std::size_t> band_;              // per thread: particles in its band beyond its range
-  std::vector<std::uint32_t> split_;           // thread t owns particles [split_[t], split_[t+1])
+  // Per thread block (block q runs on thread q mod T):
+  std::vector<std::uint32_t> split_;           // block q owns particles [split_[q], split_[q+1])
+  std::vector<std::uint32_t> reach_;           // it finishes [reach_[q], split_[q+1]) itself
+  std::vector<std::size_t> band_;              // particles beyond its range that its pairs reach
+  std::vector<std::vector<double>> buffers_;  // 6 per particle of its band (f, t)
 };
 
 // The plain O(N^2) reference: every pair, by tag, with its own history map.

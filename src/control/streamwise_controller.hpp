@@ -7,7 +7,6 @@
 #include <cstdint>
 
 #include "core/box.hpp"
-#include "core/threads.hpp"
 #include "core/particles.hpp"
 
 namespace granlift::control {
@@ -19,14 +18,9 @@ struct StreamwiseController {
   double exclusion_radius = 0; // m
   Vec3 centre;                 // intruder centre
 
-  // All particles (threads split them).
+  // All particles.
   void apply(Particles& p, const Box& box) const {
-    const auto n = static_cast<std::uint32_t>(p.size());
-    const int T = threads_for(n);
-#pragma omp parallel for schedule(static) num_threads(T)
-    for (int t = 0; t < T; ++t)
-      apply_range(p, box, static_cast<std::uint32_t>(std::uint64_t{n} * t / T),
-                  static_cast<std::uint32_t>(std::uint64_t{n} * (t + 1) / T));
+    apply_range(p, box, 0, static_cast<std::uint32_t>(p.size()));
   }
   // Particles [lo, hi) only, on the calling thread: the force sweep hands
   // over each range as its contact forces are complete.

@@ -351,6 +351,13 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
   double m1 = 0.0, m2 = 0.0;  // squared
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
   const double* x0 = x0_.data(); const double* y0 = y0_.data(); const double* z0 = z0_.data();
+  // Squared displacement of particle k relative to the streaming flow.
+  const auto disp2 = [=](std::size_t k) {
+    const double dx = x[k] - x0[k] - (g * z0[k] + u0) * dt;
+    const double dy = y[k] - y0[k];
+    const double dz = z[k] - z0[k];
+    return dx * dx + dy * dy + dz * dz;
+  };
 #pragma omp parallel num_threads(threads_for(n))
   {
     // The top two, kept per vector lane without branches (a2 = max(a2,
@@ -358,28 +365,17 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
     // loop vectorises; the lanes and threads are then merged exactly.
     constexpr int kLanes = 8;
     double a1[kLanes] = {}, a2[kLanes] = {};
+    const auto fold = [&](int l, double d2) {
+      a2[l] = std::max(a2[l], std::min(a1[l], d2));
+      a1[l] = std::max(a1[l], d2);
+    };
     const int T = omp_get_num_threads(), t = omp_get_thread_num();
     const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
     std::size_t i = lo;
     for (; i + kLanes <= hi; i += kLanes)
 #pragma omp simd
-      for (int l = 0; l < kLanes; ++l) {
-        const std::size_t k = i + l;
-        const double dx = x[k] - x0[k] - (g * z0[k] + u0) * dt;
-        const double dy = y[k] - y0[k];
-        const double dz = z[k] - z0[k];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        a2[l] = std::max(a2[l], std::min(a1[l], d2));
-        a1[l] = std::max(a1[l], d2);
-      }
-    for (; i < hi; ++i) {
-      const double dx = x[i] - x0[i] - (g * z0[i] + u0) * dt;
-      const double dy = y[i] - y0[i];
-      const double dz = z[i] - z0[i];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      a2[0] = std::max(a2[0], std::min(a1[0], d2));
-      a1[0] = std::max(a1[0], d2);
-    }
+      for (int l = 0; l < kLanes; ++l) fold(l, disp2(i + l));
+    for (; i < hi; ++i) fold(0, disp2(i));
 #pragma omp critical
     for (int l = 0; l < kLanes; ++l) {
       if (a1[l] > m1) { m2 = std::max(m1, a2[l]); m1 = a1[l]; }
