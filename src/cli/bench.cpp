@@ -110,7 +110,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
   cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
   cmd->add_option("--warmup", o->warmup, "pressure-controlled steps before timing")->check(CLI::Range(1L, 1000000000L));
-  cmd->add_option("--steps", o->steps, "timed steps per repeat")->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--steps", o->steps, "timed steps per repeat (fused steps, as a run takes between samples; synchronised at the end of each repeat)")->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--repeats", o->repeats, "timed repeats (median reported)")->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", o->threads,
                   "thread counts to time one after the other after a single warm-up (default: "
