@@ -178,6 +178,8 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       omp_set_num_threads(threads);
       std::vector<double> rates, cpu_rates;
       const std::size_t builds0 = sim.neighbors.builds();
+      sim.time_phases = true;
+      sim.phase_times = {};
       for (int r = 0; r < o->repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
@@ -188,8 +190,17 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
         rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / el);
         cpu_rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / cpu);
       }
+      sim.time_phases = false;
       std::vector<double> sorted = rates;
       std::sort(sorted.begin(), sorted.end());
+      // Mean microseconds per step in each part of it, over all repeats.
+      const auto& pt = sim.phase_times;
+      const auto us = [&](double s) { return pt.steps ? 1e6 * s / pt.steps : 0.0; };
+      const nlohmann::json phases = {{"integrate", us(pt.integrate)},
+                                     {"rebuild_check", us(pt.rebuild_check)},
+                                     {"neighbor_build", us(pt.build)},
+                                     {"forces", us(pt.forces)},
+                                     {"finish", us(pt.finish)}};
       nlohmann::json j = {{"code", "granlift"},
                           {"version", GRANLIFT_VERSION},
                           {"particles", sim.particles.size()},
@@ -210,7 +221,8 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                           {"pairs", sim.neighbors.pair_count()},
                           {"skin", sim.neighbors.settings().skin},
                           {"liggghts_skin", liggghts_skin},
-                          {"time_step", sim.dt}};
+                          {"time_step", sim.dt},
+                          {"step_phases_us", phases}};
       std::cout << j.dump() << std::endl;
     }
     ctx.exit_code = 0;

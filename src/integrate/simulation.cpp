@@ -1,5 +1,7 @@
 #include "integrate/simulation.hpp"
 
+#include <omp.h>
+
 #include "integrate/velocity_verlet.hpp"
 
 namespace granlift::integrate {
@@ -26,12 +28,24 @@ void Simulation::setup(bool compute_initial_forces) {
 
 void Simulation::step(bool sync) {
   if (!ready_) setup();
+  // Phase clock: adds the time since the last mark to `slot`.
+  double mark = time_phases ? omp_get_wtime() : 0.0;
+  const auto lap = [&](double& slot) {
+    if (!time_phases) return;
+    const double now = omp_get_wtime();
+    slot += now - mark;
+    mark = now;
+  };
   // After a fused step the first half kick and drift are already done.
   if (!advanced_) initial_integrate(particles, dt);
+  lap(phase_times.integrate);
   time += dt;
-  if (rebuild_next_step || neighbors.needs_rebuild(particles, time)) {
+  const bool rebuild = rebuild_next_step || neighbors.needs_rebuild(particles, time);
+  lap(phase_times.rebuild_check);
+  if (rebuild) {
     rebuild_next_step = false;
     if (neighbors.build(particles, box, time) && on_reorder) on_reorder(*this);
+    lap(phase_times.build);
   }
   intruder_contacts.clear();
   // What happens to a particle once its contact forces are complete: the
@@ -44,9 +58,12 @@ void Simulation::step(bool sync) {
   contact_forces.compute(particles, box, neighbors, materials, dt,
                          record_intruder_contacts ? &intruder_contacts : nullptr,
                          (local_force || !sync) ? &finish : nullptr);
+  lap(phase_times.forces);
   if (post_force) post_force(*this);
   if (sync) final_integrate(particles, dt);
   else finish_prescribed(particles, dt);
+  lap(phase_times.finish);
+  phase_times.steps += time_phases;
   advanced_ = !sync;
   ++step_count;
 }

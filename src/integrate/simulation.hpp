@@ -69,6 +69,21 @@ class Simulation {
   // False between a step(false) and the next step(true).
   bool synchronised() const { return !advanced_; }
 
+  // Wall-clock seconds spent in each part of step(), summed over the steps
+  // taken while `time_phases` is on (granlift bench reports them): where a
+  // step goes, without a profiler. Off by default; on, it costs five clock
+  // reads per step.
+  struct PhaseTimes {
+    double integrate = 0;      // first half kick and drift (unfused steps)
+    double rebuild_check = 0;  // the neighbour-list displacement criterion
+    double build = 0;          // neighbour-list builds (with re-sorting)
+    double forces = 0;         // contact sweep, incl. local forces and the fused kicks/drift
+    double finish = 0;         // post_force and the final kick of what the sweep left
+    std::uint64_t steps = 0;
+  };
+  bool time_phases = false;
+  PhaseTimes phase_times;
+
  private:
   bool ready_ = false;
   bool advanced_ = false;  // a fused step ended: the next step's drift is done

@@ -216,6 +216,16 @@ TEST(BenchCli, OneWarmUpThenOneJsonLinePerThreadCountAndTheLiggghtsState) {
   for (const auto& j : js) {
     EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
     EXPECT_EQ(j["particles"], js[0]["particles"]);
+    // Where a step goes: the parts add up to (at most) the median step.
+    double parts = 0.0;
+    for (const auto& [name, us] : j["step_phases_us"].items()) {
+      EXPECT_GE(us.get<double>(), 0.0) << name;
+      parts += us.get<double>();
+    }
+    EXPECT_GT(j["step_phases_us"]["forces"].get<double>(), 0.0);
+    const double step_us = 1e6 * j["wall_seconds_median"].get<double>() / j["steps"].get<double>();
+    EXPECT_GT(parts, 0.3 * step_us);
+    EXPECT_LT(parts, 3.0 * step_us);
   }
   // The LIGGGHTS input holds the same particles.
   const std::string data = slurp(d / "lig" / "data.lmp");
