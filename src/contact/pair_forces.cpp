@@ -24,19 +24,53 @@ struct ChunkForces {
   alignas(64) double tjx[kChunk], tjy[kChunk], tjz[kChunk];
 };
 
+// The law's inputs for a chunk's pairs, one array per field, so that the
+// vectorised law reads them with plain vector loads. Filled pair by pair
+// with the owner's state read once per owner: gathering by index inside
+// the vectorised loop (element loads, inserts and the index bookkeeping)
+// was about half of the law's time.
+struct ChunkState {
+  alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], ri[kChunk], rj[kChunk];
+  alignas(64) double vx[kChunk], vy[kChunk], vz[kChunk];
+  alignas(64) double wix[kChunk], wiy[kChunk], wiz[kChunk], wjx[kChunk], wjy[kChunk], wjz[kChunk];
+  alignas(64) double ims[kChunk];
+  void set(std::uint32_t q, const PairState& s) {
+    dx[q] = s.dx; dy[q] = s.dy; dz[q] = s.dz; ri[q] = s.ri; rj[q] = s.rj;
+    vx[q] = s.vx; vy[q] = s.vy; vz[q] = s.vz;
+    wix[q] = s.wix; wiy[q] = s.wiy; wiz[q] = s.wiz;
+    wjx[q] = s.wjx; wjy[q] = s.wjy; wjz[q] = s.wjz;
+    ims[q] = s.inv_mass_sum;
+  }
+  PairState get(std::uint32_t q) const {
+    return {dx[q],  dy[q],  dz[q],  ri[q],  rj[q],  vx[q],  vy[q], vz[q],
+            wix[q], wiy[q], wiz[q], wjx[q], wjy[q], wjz[q], ims[q]};
+  }
+};
+
+// Pair by pair, the owner's state read again for each (L1 hits): a loop
+// over owner runs was faster at R = 1 but its exit branch, mispredicted
+// once per owner, serialised the partners' cache misses at R = 3. Kept
+// scalar: vectorised, this is the element-load gather again.
+__attribute__((optimize("no-tree-vectorize"))) void pack_chunk(
+    const Particles& p, const MinimumImage& image, const std::uint32_t* own,
+    const std::uint32_t* par, std::uint32_t m, ChunkState& cs) {
+  PairState s;
+  for (std::uint32_t q = 0; q < m; ++q) {
+    fill_pair_state(owner_state(p, own[q]), p, image, par[q], s);
+    cs.set(q, s);
+  }
+}
+
 // All pairs share one coefficient set (one material: the usual case).
 void chunk_uniform(const Particles& p, const Box& box, neighbor::VerletList& list,
                    const PairCoefficients& c, double dt, std::uint32_t k0, std::uint32_t m,
-                   ChunkForces& out) {
-  const std::uint32_t* own = list.owner.data() + k0;
-  const std::uint32_t* par = list.partner.data() + k0;
+                   ChunkState& cs, ChunkForces& out) {
+  pack_chunk(p, MinimumImage(box), list.owner.data() + k0, list.partner.data() + k0, m, cs);
   double* h = list.history.data() + 3 * static_cast<std::size_t>(k0);
-  const Box b = box;  // local copies: loop-invariant for the vectoriser
-  const PairCoefficients cc = c;
+  const PairCoefficients cc = c;  // a local copy: loop-invariant for the vectoriser
 #pragma GCC ivdep
   for (std::uint32_t q = 0; q < m; ++q) {
-    PairState s;
-    fill_pair_state(p, b, own[q], par[q], s);
+    const PairState s = cs.get(q);
     PairForce f;
     // The history through a local: the stores back are then unconditional.
     double xi[3] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
@@ -123,7 +157,7 @@ struct Sink {
 template <bool kFar>
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far,
+                ChunkState& state, ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far,
                 std::uint32_t from, const RangeFn* finish) {
   // Particles below `done` are finished (or not ours to finish). They are
   // handed over in batches of at least kFinishBatch: few calls, and a
@@ -144,7 +178,7 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
     front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
-    if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, chunk);
+    if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, state, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
@@ -205,8 +239,9 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   const Sink<1> own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}};
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
+    ChunkState state;
     ChunkForces chunk;
-    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], chunk, own,
+    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], state, chunk, own,
                       static_cast<std::uint32_t>(n), Sink<6>{}, 0, finish);
     return;
   }
@@ -245,6 +280,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
 #pragma omp parallel num_threads(nthreads)
   {
     const int T = omp_get_num_threads();
+    ChunkState state;
     ChunkForces chunk;
     for (int q = omp_get_thread_num(); q < blocks; q += T) {
       const std::uint32_t lo = split_[q], hi = split_[q + 1];
@@ -253,7 +289,7 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       buf.assign(6 * band_[q], 0.0);
       double* b = buf.data();
       const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
-      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, chunk, own, hi, far, reach_[q],
+      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, state, chunk, own, hi, far, reach_[q],
                        finish);
     }
 #pragma omp barrier
