@@ -75,9 +75,11 @@ TEST(RunCli, TinyCellWritesSummaryAndTimeseries) {
   EXPECT_LT(P, 12000.0);
   // u_s > 0: the bed streams past the fixed intruder at -u_s, so the drag is along -x.
   EXPECT_LT(j["measure"]["drag"]["mean"].get<double>(), 0.0);
-  // The controller keeps the imposed linear profile away from the intruder.
+  // The controller keeps the imposed linear profile away from the intruder
+  // (six seeds, two builds of the contact sweep: slopes 0.94 to 1.10 of
+  // gamma0, chaotic from run to run in this small cell).
   EXPECT_GE(j["profile"]["bins_fitted"].get<int>(), 3);
-  EXPECT_NEAR(j["profile"]["slope_relative_to_shear_rate"].get<double>(), 1.0, 0.1);
+  EXPECT_NEAR(j["profile"]["slope_relative_to_shear_rate"].get<double>(), 1.0, 0.15);
   // Within 1.5 d of z0 = u_s/gamma0: in this 4 x 4 d_i cell the fixed
   // intruder holds the bed back and the zero of the profile sits low (six
   // seeds: 0.2 to 1.2 d below 0.01 m, chaotic from run to run).
