@@ -177,7 +177,11 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
-    front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
+    const std::uint32_t last = list.owner[c0 + m - 1];
+    front.advance(p, list.reach[last], n);
+    // reach is read once a chunk, some 40 particles further on each time:
+    // too sparse for the hardware prefetcher, and a miss at R = 3.
+    __builtin_prefetch(list.reach.data() + std::min(n - 1, last + 4 * kFrontLead));
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, state, chunk);
     else chunk_general(p, box, list, materials, dt, c0, m, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
