@@ -297,20 +297,27 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
                        finish);
     }
 #pragma omp barrier
-#pragma omp single
-    {
-      for (int q = 0; q < blocks; ++q) {
-        const std::size_t h = split_[q + 1];
-        const double* bq = buffers_[q].data();
-        for (std::size_t m = 0; m < band_[q]; ++m) {
-          const std::size_t i = h + m;
-          p.fx[i] += bq[6 * m]; p.fy[i] += bq[6 * m + 1]; p.fz[i] += bq[6 * m + 2];
-          p.tx[i] += bq[6 * m + 3]; p.ty[i] += bq[6 * m + 4]; p.tz[i] += bq[6 * m + 5];
+    // Each block then completes its own head, on the thread that swept it
+    // (so that its particles' state stays in that core's caches: finished
+    // by one thread for all, the heads and walls went back and forth
+    // between the cores every step): the sums that earlier blocks buffered
+    // for its particles, in block order, then the particles it deferred.
+    // Bands end at or below reach_ of every later block (reach is a prefix
+    // max), so a block's adds and finishes touch only its own particles.
+    for (int q = omp_get_thread_num(); q < blocks; q += T) {
+      const std::uint32_t lo = split_[q], hi = split_[q + 1];
+      for (int e = 0; e < q; ++e) {
+        const std::uint32_t from = split_[e + 1];
+        const std::uint32_t a = std::max(lo, from);
+        const std::uint32_t b = std::min<std::uint32_t>(hi, from + band_[e]);
+        const double* be = buffers_[e].data();
+        for (std::uint32_t i = a; i < b; ++i) {
+          const std::size_t m = i - from;
+          p.fx[i] += be[6 * m]; p.fy[i] += be[6 * m + 1]; p.fz[i] += be[6 * m + 2];
+          p.tx[i] += be[6 * m + 3]; p.ty[i] += be[6 * m + 4]; p.tz[i] += be[6 * m + 5];
         }
       }
-      if (finish)
-        for (int q = 0; q < blocks; ++q)
-          if (reach_[q] > split_[q]) (*finish)(split_[q], reach_[q]);
+      if (finish && reach_[q] > lo) (*finish)(lo, reach_[q]);
     }
   }
 }
