@@ -423,7 +423,7 @@ void ShearCell::write_checkpoint(const std::string& path,
       put(f, *v);
     for (auto* v : {&p.kind, &p.material, &p.dof}) put(f, *v);
     put(f, p.tag);
-    put(f, sim_.neighbors.export_history(p));
+    put(f, sim_.neighbors.export_history());
     put(f, samples);
     put(f, std::vector<char>(extra.begin(), extra.end()));
     f.flush();

@@ -125,6 +125,31 @@ struct HistoryBuckets {
   }
 };
 
+// The lists of the previous build, indexed by the particles' indices then:
+// the history of a pair is looked up among the old partners of whichever
+// of its particles was the owner (xi_ji = -xi_ij exactly, as in HistoryBuckets).
+struct OldLists {
+  std::vector<std::uint32_t> first, partner, tracked_i, tracked_j;
+  std::vector<double> history, tracked_history;
+  static void put(const double* from, bool flip, double* to) {
+    for (int c = 0; c < 3; ++c) to[c] = flip ? -from[c] : from[c];
+  }
+  // Bulk pair of old indices a, b: listed under min(a, b).
+  void bulk(std::uint32_t a, std::uint32_t b, double* out) const {
+    const bool flip = b < a;
+    const std::uint32_t o = flip ? b : a, q = flip ? a : b;
+    for (std::uint32_t k = first[o]; k < first[o + 1]; ++k)
+      if (partner[k] == q) return put(&history[3 * k], flip, out);
+  }
+  // Intruder pair (a, b), a an intruder; b < a if it was listed as (b, a).
+  void tracked(std::uint32_t a, std::uint32_t b, double* out) const {
+    for (std::size_t k = 0; k < tracked_i.size(); ++k) {
+      if (tracked_i[k] == a && tracked_j[k] == b) return put(&tracked_history[3 * k], false, out);
+      if (tracked_i[k] == b && tracked_j[k] == a) return put(&tracked_history[3 * k], true, out);
+    }
+  }
+};
+
 // True unless order[k] == k for all k.
 bool permuted_order(const std::vector<std::uint32_t>& order) {
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -142,20 +167,23 @@ std::vector<std::uint32_t> make_index_of_tag(const Particles& p) {
 
 }  // namespace
 
-std::vector<VerletList::HistoryEntry> VerletList::export_history(const Particles& p) const {
+std::vector<VerletList::HistoryEntry> VerletList::export_history() const {
+  // By the tags the particles had at the build: the lists' indices are
+  // those of that build, whatever happened to the particles since.
   std::vector<HistoryEntry> h;
-  if (first.size() == p.size() + 1) {
-    for (std::size_t i = 0; i < p.size(); ++i)
+  h.reserve(partner.size() / 2 + tracked_i.size());
+  if (first.size() == tags_.size() + 1) {
+    for (std::size_t i = 0; i < tags_.size(); ++i)
       for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
         const double* s = &history[3 * k];
         if (s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0)
-          h.push_back({p.tag[i], p.tag[partner[k]], {s[0], s[1], s[2]}});
+          h.push_back({tags_[i], tags_[partner[k]], {s[0], s[1], s[2]}});
       }
   }
   for (std::size_t k = 0; k < tracked_i.size(); ++k) {
     const double* s = &tracked_history[3 * k];
     if (s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0)
-      h.push_back({p.tag[tracked_i[k]], p.tag[tracked_j[k]], {s[0], s[1], s[2]}});
+      h.push_back({tags_[tracked_i[k]], tags_[tracked_j[k]], {s[0], s[1], s[2]}});
   }
   return h;
 }
@@ -173,8 +201,22 @@ void VerletList::import_history(const Particles& p, const std::vector<HistoryEnt
 
 bool VerletList::build(Particles& p, const Box& box, double time) {
   const std::size_t n = p.size();
-  // 1. Keep the contact history by particle identity.
-  std::vector<HistoryEntry> saved = export_history(p);
+  // 1. Keep the contact history. Carried by index when the particles are
+  // the ones of the last build (same tags at the same indices: only moved,
+  // and permuted by this list), else by tag (export, then buckets).
+  const bool by_index = first.size() == n + 1 && tags_ == p.tag;
+  OldLists old;
+  std::vector<HistoryEntry> saved;
+  if (by_index) {
+    old.first.swap(first);
+    old.partner.swap(partner);
+    old.history.swap(history);
+    old.tracked_i.swap(tracked_i);
+    old.tracked_j.swap(tracked_j);
+    old.tracked_history.swap(tracked_history);
+  } else {
+    saved = export_history();
+  }
 
   // 2. Wrap into the periodic box.
   for (std::size_t i = 0; i < n; ++i) {
@@ -201,6 +243,7 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
           "(minimum image would be ambiguous)");
   CellGrid grid;
   grid.setup(p, box, std::max(bulk_cut, 1e-12));
+  const MinimumImage image(box);
 
   std::vector<std::uint32_t> cell_of(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -218,17 +261,20 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   // Particle index order is cell order already (or becomes it by the sort).
   const bool in_cell_order = !permuted_order(order);
   const bool permuted = settings_.spatial_sort && !in_cell_order;
+  // Old index of each new one (identity unless permuted).
+  std::vector<std::uint32_t> old_of;
   if (permuted) {
     // 4. Spatial sort: particles of a cell become contiguous in memory.
     p.permute(order);
+    if (by_index) old_of = order;
     for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
   }
+  const auto old_index = [&](std::uint32_t i) { return old_of.empty() ? i : old_of[i]; };
   const bool cell_ordered = settings_.spatial_sort || in_cell_order;
   // cell contents: order[cell_start[c] .. cell_start[c+1])
 
-  const auto index_of_tag = make_index_of_tag(p);
   HistoryBuckets buckets;
-  buckets.fill(n, saved, index_of_tag);
+  if (!by_index) buckets.fill(n, saved, make_index_of_tag(p));
 
   // 5. Bulk half list, i < j, neither an intruder, not both prescribed.
   const int nthreads = threads_for(n);
@@ -242,11 +288,19 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
     auto& out = part_partner[t];
     out.clear();
     std::vector<std::size_t> cells;
+    // The stencil's candidates as ranges of order[] (consecutive cells
+    // merged: in cell order a row of three cells is one range), and a
+    // scratch list as long as all of them.
+    std::vector<std::uint32_t> range_lo, range_hi, hits;
     std::size_t stencil_of = std::numeric_limits<std::size_t>::max();
+    const double* px = p.x.data(); const double* py = p.y.data(); const double* pz = p.z.data();
+    const double* pr = p.radius.data(); const double* pim = p.inv_mass_contact.data();
+    const std::uint8_t* pkind = p.kind.data();
+    const auto intruder = static_cast<std::uint8_t>(Kind::Intruder);
     for (std::size_t i = lo; i < hi; ++i) {
       if (is_tracked(p, i)) continue;
-      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
-      const bool frozen_i = p.inv_mass_contact[i] == 0.0;
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+      const bool frozen_i = pim[i] == 0.0;
       // Particles come in cell order after the spatial sort: the stencil
       // changes only when the cell does.
       const int cx = grid.coord(xi, 0), cy = grid.coord(yi, 1), cz = grid.coord(zi, 2);
@@ -254,26 +308,43 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
       if (ci != stencil_of) {
         grid.stencil(cx, cy, cz, 1, cells);
         stencil_of = ci;
-      }
-      const std::size_t before = out.size();
-      for (std::size_t c : cells) {
-        // Sorted by cell, a later particle lies in this cell or a later one:
-        // the earlier cells of the stencil hold no partner (half stencil).
-        if (cell_ordered && c < ci) continue;
-        for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
-          const std::uint32_t j = order[k];
-          if (j <= i || is_tracked(p, j)) continue;
-          if (frozen_i && p.inv_mass_contact[j] == 0.0) continue;
-          const double dx = box.minimum_image(xi - p.x[j], 0);
-          const double dy = box.minimum_image(yi - p.y[j], 1);
-          const double dz = box.minimum_image(zi - p.z[j], 2);
-          const double cut = ri + p.radius[j] + skin;
-          if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
+        range_lo.clear();
+        range_hi.clear();
+        std::size_t total = 0;
+        for (std::size_t c : cells) {
+          // Sorted by cell, a later particle lies in this cell or a later
+          // one: the earlier cells of the stencil hold no partner (half stencil).
+          if (cell_ordered && c < ci) continue;
+          if (!range_hi.empty() && range_hi.back() == cell_start[c]) range_hi.back() = cell_start[c + 1];
+          else {
+            range_lo.push_back(cell_start[c]);
+            range_hi.push_back(cell_start[c + 1]);
+          }
+          total += cell_start[c + 1] - cell_start[c];
         }
+        if (hits.size() < total) hits.resize(total);
       }
-      // Ascending partner order: deterministic and cache-friendly.
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
-      count[i] = static_cast<std::uint32_t>(out.size() - before);
+      // Branch-free test of each candidate (the taken/not-taken pattern is
+      // random): a hit is written and the count advanced by one or zero.
+      std::uint32_t nh = 0;
+      std::uint32_t* hp = hits.data();
+      for (std::size_t r = 0; r < range_lo.size(); ++r)
+        for (std::uint32_t k = range_lo[r]; k < range_hi[r]; ++k) {
+          const std::uint32_t j = cell_ordered ? k : order[k];
+          const double dx = image(xi - px[j], 0);
+          const double dy = image(yi - py[j], 1);
+          const double dz = image(zi - pz[j], 2);
+          const double cut = ri + pr[j] + skin;
+          const bool hit = (dx * dx + dy * dy + dz * dz < cut * cut) & (j > i) &
+                           (pkind[j] != intruder) & !(frozen_i & (pim[j] == 0.0));
+          hp[nh] = j;
+          nh += hit;
+        }
+      // Ascending partner order: deterministic and cache-friendly (in cell
+      // order the ranges ascend already).
+      if (!cell_ordered) std::sort(hits.begin(), hits.begin() + nh);
+      out.insert(out.end(), hits.begin(), hits.begin() + nh);
+      count[i] = nh;
     }
   }
   first.assign(n + 1, 0);
@@ -287,7 +358,8 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
       owner[k] = static_cast<std::uint32_t>(i);
-      buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
+      if (by_index) old.bulk(old_index(static_cast<std::uint32_t>(i)), old_index(partner[k]), &history[3 * k]);
+      else buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
     }
   // Partners of an owner are sorted: its last is its largest.
   reach.resize(n);
@@ -328,12 +400,14 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   }
   tracked_history.assign(3 * tracked_i.size(), 0.0);
   for (std::size_t k = 0; k < tracked_i.size(); ++k)
-    buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
+    if (by_index) old.tracked(old_index(tracked_i[k]), old_index(tracked_j[k]), &tracked_history[3 * k]);
+    else buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
 
   // 7. Reference positions for the rebuild criterion.
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+  tags_ = p.tag;
   build_time_ = time;
   ++builds_;
   return permuted;

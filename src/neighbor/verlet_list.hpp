@@ -56,12 +56,13 @@ class VerletList {
   std::size_t builds() const { return builds_; }
   double last_build_time() const { return build_time_; }
 
-  // Contacts with non-zero history, as (tag_i, tag_j, xi seen from i).
+  // Contacts with non-zero history, as (tag_i, tag_j, xi seen from i), by
+  // the tags the particles had at the last build.
   struct HistoryEntry {
     std::uint32_t tag_i, tag_j;
     double xi[3];
   };
-  std::vector<HistoryEntry> export_history(const Particles& p) const;
+  std::vector<HistoryEntry> export_history() const;
   // Restores history into the current lists (after a build), e.g. from a
   // checkpoint. Entries whose pair is not listed are dropped.
   void import_history(const Particles& p, const std::vector<HistoryEntry>& h);
@@ -81,6 +82,7 @@ class VerletList {
  private:
   NeighborSettings settings_;
   std::vector<double> x0_, y0_, z0_;
+  std::vector<std::uint32_t> tags_;  // p.tag at the last build: history is carried by index if unchanged
   double build_time_ = 0.0;
   double max_pair_cutoff_ = 0.0;
   std::size_t builds_ = 0;

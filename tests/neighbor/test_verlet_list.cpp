@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <random>
 #include <set>
 #include <utility>
@@ -95,4 +97,81 @@ TEST(VerletList, EqualsBruteForceWithInteriorCells) {
 TEST(VerletList, EqualsBruteForceOnGridsWithRepeatedImages) {
   // Two cells across x and y: the -1 and +1 neighbours are the same cell.
   for (bool sort : {true, false}) expect_exact({0.0125, 0.0125, 0.05, 300, 0.003}, 2.5e-4, sort);
+}
+
+namespace {
+
+// Contact history of every listed pair, by tag: (tag of the owner, tag of
+// the partner) -> xi seen from the owner.
+using HistoryMap = std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<double, 3>>;
+HistoryMap history_by_tag(const Particles& p, const neighbor::VerletList& l) {
+  HistoryMap h;
+  for (std::size_t i = 0; i + 1 < l.first.size(); ++i)
+    for (std::uint32_t k = l.first[i]; k < l.first[i + 1]; ++k)
+      h[{p.tag[i], p.tag[l.partner[k]]}] = {l.history[3 * k], l.history[3 * k + 1], l.history[3 * k + 2]};
+  for (std::size_t k = 0; k < l.tracked_i.size(); ++k)
+    h[{p.tag[l.tracked_i[k]], p.tag[l.tracked_j[k]]}] = {
+        l.tracked_history[3 * k], l.tracked_history[3 * k + 1], l.tracked_history[3 * k + 2]};
+  return h;
+}
+
+// Moves the particles, rebuilds (the sort permutes them), and checks that
+// each pair listed before and after kept its history exactly, negated where
+// its owner changed; new pairs start from zero. `shuffle` permutes the
+// particles behind the list's back first: the history then goes by tag.
+void expect_history_carried(bool shuffle) {
+  SCOPED_TRACE(shuffle ? "carried by tag" : "carried by index");
+  Box box;
+  Setup s{0.042, 0.036, 0.07, 2500};
+  Particles p = random_particles(s, box, 5);
+  // A second intruder, beside the first: an intruder-intruder pair.
+  p.add(Kind::Intruder, 0, s.intruder_radius, 2500.0,
+        {p.x[0] + 2.0 * s.intruder_radius + 1e-4, p.y[0], p.z[0]}, {}, {}, kDofAll);
+  neighbor::VerletList list({.skin = 1e-3, .spatial_sort = true});
+  list.build(p, box, 0.0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double& v : list.history) v = u(rng);
+  for (double& v : list.tracked_history) v = u(rng);
+  const HistoryMap before = history_by_tag(p, list);
+  bool intruder_pair = false;
+  for (std::size_t k = 0; k < list.tracked_i.size(); ++k)
+    intruder_pair |= p.kind[list.tracked_j[k]] == static_cast<std::uint8_t>(Kind::Intruder);
+  EXPECT_TRUE(intruder_pair);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] += 4e-4 * u(rng);
+    p.y[i] += 4e-4 * u(rng);
+    p.z[i] += 4e-4 * u(rng);
+  }
+  if (shuffle) {
+    std::vector<std::uint32_t> order(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(order.size() - 1 - k);
+    p.permute(order);
+  }
+  EXPECT_TRUE(list.build(p, box, 1.0)) << "the moved particles are re-sorted";
+  std::size_t kept = 0, flipped = 0, fresh = 0;
+  for (const auto& [key, xi] : history_by_tag(p, list)) {
+    const auto same = before.find(key);
+    const auto swapped = before.find({key.second, key.first});
+    if (same != before.end()) {
+      EXPECT_EQ(xi, same->second);
+      ++kept;
+    } else if (swapped != before.end()) {
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(xi[c], -swapped->second[c]);
+      ++flipped;
+    } else {
+      EXPECT_EQ(xi, (std::array<double, 3>{0.0, 0.0, 0.0}));
+      ++fresh;
+    }
+  }
+  EXPECT_GT(kept, 1000u);
+  EXPECT_GT(flipped, 10u);
+  EXPECT_GT(fresh, 10u);
+}
+
+}  // namespace
+
+TEST(VerletList, HistorySurvivesRebuildsAndReordering) {
+  expect_history_carried(false);
+  expect_history_carried(true);
 }
