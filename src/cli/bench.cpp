@@ -178,12 +178,15 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       omp_set_num_threads(threads);
       std::vector<double> rates, cpu_rates;
       const std::size_t builds0 = sim.neighbors.builds();
+      // Where the steps of each repeat went (the median repeat's is reported).
+      std::vector<integrate::Simulation::PhaseTimes> phase_times;
       sim.time_phases = true;
-      sim.phase_times = {};
       for (int r = 0; r < o->repeats; ++r) {
+        sim.phase_times = {};
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
         cell.advance(o->steps);
+        phase_times.push_back(sim.phase_times);
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // Process CPU time (all threads): robust to other jobs on the machine.
         const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -193,8 +196,11 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       sim.time_phases = false;
       std::vector<double> sorted = rates;
       std::sort(sorted.begin(), sorted.end());
-      // Mean microseconds per step in each part of it, over all repeats.
-      const auto& pt = sim.phase_times;
+      // Mean microseconds per step in each part of it, in the median repeat
+      // (the first repeat on two threads is often twice as slow as the others).
+      const auto median_repeat = static_cast<std::size_t>(
+          std::find(rates.begin(), rates.end(), sorted[sorted.size() / 2]) - rates.begin());
+      const auto& pt = phase_times[median_repeat];
       const auto us = [&](double s) { return pt.steps ? 1e6 * s / pt.steps : 0.0; };
       const nlohmann::json phases = {{"integrate", us(pt.integrate)},
                                      {"rebuild_check", us(pt.rebuild_check)},
