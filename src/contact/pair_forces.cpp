@@ -25,10 +25,9 @@ struct ChunkForces {
 };
 
 // The law's inputs for a chunk's pairs, one array per field, so that the
-// vectorised law reads them with plain vector loads. Filled pair by pair
-// with the owner's state read once per owner: gathering by index inside
-// the vectorised loop (element loads, inserts and the index bookkeeping)
-// was about half of the law's time.
+// vectorised law reads them with plain vector loads: gathering by index
+// inside the vectorised loop (element loads, inserts and the index
+// bookkeeping) was about half of the law's time.
 struct ChunkState {
   alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], ri[kChunk], rj[kChunk];
   alignas(64) double vx[kChunk], vy[kChunk], vz[kChunk];
@@ -85,12 +84,12 @@ void chunk_uniform(const Particles& p, const Box& box, neighbor::VerletList& lis
 // Several materials: the coefficients are looked up per pair.
 void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& list,
                    const MaterialTable& materials, double dt, std::uint32_t k0,
-                   std::uint32_t m, ChunkForces& out) {
+                   std::uint32_t m, ChunkState& cs, ChunkForces& out) {
+  pack_chunk(p, MinimumImage(box), list.owner.data() + k0, list.partner.data() + k0, m, cs);
   for (std::uint32_t q = 0; q < m; ++q) {
     const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
-    const PairState s = pair_state(p, box, i, j);
     PairForce f;
-    hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt, &list.history[3 * k], f);
+    hertz_mindlin(cs.get(q), materials.pair(p.material[i], p.material[j]), dt, &list.history[3 * k], f);
     out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
     out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
     out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
@@ -157,8 +156,8 @@ struct Sink {
 template <bool kFar>
 void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
                 const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkState& state, ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi, const Sink<6>& far,
-                std::uint32_t from, const RangeFn* finish) {
+                ChunkState& state, ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi,
+                const Sink<6>& far, std::uint32_t from, const RangeFn* finish) {
   // Particles below `done` are finished (or not ours to finish). They are
   // handed over in batches of at least kFinishBatch: few calls, and a
   // batch's state is still in the first caches.
@@ -177,13 +176,9 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
-    const std::uint32_t last = list.owner[c0 + m - 1];
-    front.advance(p, list.reach[last], n);
-    // reach is read once a chunk, some 40 particles further on each time:
-    // too sparse for the hardware prefetcher, and a miss at R = 3.
-    __builtin_prefetch(list.reach.data() + std::min(n - 1, last + 4 * kFrontLead));
+    front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
     if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, state, chunk);
-    else chunk_general(p, box, list, materials, dt, c0, m, chunk);
+    else chunk_general(p, box, list, materials, dt, c0, m, state, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
     std::uint32_t q = 0;
