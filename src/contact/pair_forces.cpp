@@ -89,7 +89,8 @@ void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& lis
   for (std::uint32_t q = 0; q < m; ++q) {
     const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
     PairForce f;
-    hertz_mindlin(cs.get(q), materials.pair(p.material[i], p.material[j]), dt, &list.history[3 * k], f);
+    hertz_mindlin(cs.get(q), materials.pair(p.material[i], p.material[j]), dt,
+                  &list.history[3 * k], f);
     out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
     out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
     out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;

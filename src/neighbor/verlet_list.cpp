@@ -315,8 +315,9 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
           // Sorted by cell, a later particle lies in this cell or a later
           // one: the earlier cells of the stencil hold no partner (half stencil).
           if (cell_ordered && c < ci) continue;
-          if (!range_hi.empty() && range_hi.back() == cell_start[c]) range_hi.back() = cell_start[c + 1];
-          else {
+          if (!range_hi.empty() && range_hi.back() == cell_start[c]) {
+            range_hi.back() = cell_start[c + 1];
+          } else {
             range_lo.push_back(cell_start[c]);
             range_hi.push_back(cell_start[c + 1]);
           }
@@ -357,9 +358,10 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
 #pragma omp parallel for schedule(static) num_threads(nthreads)
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-      owner[k] = static_cast<std::uint32_t>(i);
-      if (by_index) old.bulk(old_index(static_cast<std::uint32_t>(i)), old_index(partner[k]), &history[3 * k]);
-      else buckets.find(static_cast<std::uint32_t>(i), p.tag[partner[k]], &history[3 * k]);
+      const auto owner_i = static_cast<std::uint32_t>(i);
+      owner[k] = owner_i;
+      if (by_index) old.bulk(old_index(owner_i), old_index(partner[k]), &history[3 * k]);
+      else buckets.find(owner_i, p.tag[partner[k]], &history[3 * k]);
     }
   // Partners of an owner are sorted: its last is its largest.
   reach.resize(n);
@@ -400,8 +402,10 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   }
   tracked_history.assign(3 * tracked_i.size(), 0.0);
   for (std::size_t k = 0; k < tracked_i.size(); ++k)
-    if (by_index) old.tracked(old_index(tracked_i[k]), old_index(tracked_j[k]), &tracked_history[3 * k]);
-    else buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
+    if (by_index)
+      old.tracked(old_index(tracked_i[k]), old_index(tracked_j[k]), &tracked_history[3 * k]);
+    else
+      buckets.find(tracked_i[k], p.tag[tracked_j[k]], &tracked_history[3 * k]);
 
   // 7. Reference positions for the rebuild criterion.
   x0_ = p.x;
