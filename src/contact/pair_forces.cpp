@@ -47,24 +47,24 @@ struct ChunkState {
 };
 
 // Pair by pair, the owner's state read again for each (L1 hits): a loop
-// over owner runs was faster at R = 1 but its exit branch, mispredicted
-// once per owner, serialised the partners' cache misses at R = 3. Kept
-// scalar: vectorised, this is the element-load gather again.
+// over owner runs, reading it once per owner, was faster at R = 1 but its
+// exit branch, mispredicted once per owner, serialised the partners' cache
+// misses at R = 3. Kept scalar: vectorised, this is the element-load
+// gather again.
 __attribute__((optimize("no-tree-vectorize"))) void pack_chunk(
     const Particles& p, const MinimumImage& image, const std::uint32_t* own,
     const std::uint32_t* par, std::uint32_t m, ChunkState& cs) {
   PairState s;
   for (std::uint32_t q = 0; q < m; ++q) {
-    fill_pair_state(owner_state(p, own[q]), p, image, par[q], s);
+    fill_pair_state(p, image, own[q], par[q], s);
     cs.set(q, s);
   }
 }
 
-// All pairs share one coefficient set (one material: the usual case).
-void chunk_uniform(const Particles& p, const Box& box, neighbor::VerletList& list,
-                   const PairCoefficients& c, double dt, std::uint32_t k0, std::uint32_t m,
-                   ChunkState& cs, ChunkForces& out) {
-  pack_chunk(p, MinimumImage(box), list.owner.data() + k0, list.partner.data() + k0, m, cs);
+// The law for a packed chunk. All pairs share one coefficient set (one
+// material: the usual case).
+void chunk_uniform(neighbor::VerletList& list, const PairCoefficients& c, double dt,
+                   std::uint32_t k0, std::uint32_t m, const ChunkState& cs, ChunkForces& out) {
   double* h = list.history.data() + 3 * static_cast<std::size_t>(k0);
   const PairCoefficients cc = c;  // a local copy: loop-invariant for the vectoriser
 #pragma GCC ivdep
@@ -82,10 +82,9 @@ void chunk_uniform(const Particles& p, const Box& box, neighbor::VerletList& lis
 }
 
 // Several materials: the coefficients are looked up per pair.
-void chunk_general(const Particles& p, const Box& box, neighbor::VerletList& list,
-                   const MaterialTable& materials, double dt, std::uint32_t k0,
-                   std::uint32_t m, ChunkState& cs, ChunkForces& out) {
-  pack_chunk(p, MinimumImage(box), list.owner.data() + k0, list.partner.data() + k0, m, cs);
+void chunk_general(const Particles& p, neighbor::VerletList& list, const MaterialTable& materials,
+                   double dt, std::uint32_t k0, std::uint32_t m, const ChunkState& cs,
+                   ChunkForces& out) {
   for (std::uint32_t q = 0; q < m; ++q) {
     const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
     PairForce f;
@@ -174,12 +173,14 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   const auto n = static_cast<std::uint32_t>(p.size());
   FrontPrefetch front;
   front.next = k0 < k1 ? list.owner[k0] : n;
+  const MinimumImage image(box);
   for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
     front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
-    if (uniform) chunk_uniform(p, box, list, materials.pair(0, 0), dt, c0, m, state, chunk);
-    else chunk_general(p, box, list, materials, dt, c0, m, state, chunk);
+    pack_chunk(p, image, list.owner.data() + c0, list.partner.data() + c0, m, state);
+    if (uniform) chunk_uniform(list, materials.pair(0, 0), dt, c0, m, state, chunk);
+    else chunk_general(p, list, materials, dt, c0, m, state, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
     std::uint32_t q = 0;

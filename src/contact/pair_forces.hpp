@@ -17,33 +17,25 @@
 namespace granlift::contact {
 
 // The contact law's input for the pair (i, j) of a particle set: one place
-// that turns SoA state into a PairState (minimum image included). The
-// first particle's part is read once (OwnerState), so that a loop over the
-// partners of one particle reads it only once.
-struct OwnerState {
-  double x, y, z, r, vx, vy, vz, wx, wy, wz, inv_mass;
-};
-inline OwnerState owner_state(const Particles& p, std::size_t i) {
-  return {p.x[i],  p.y[i],  p.z[i],  p.radius[i], p.vx[i], p.vy[i],
-          p.vz[i], p.wx[i], p.wy[i], p.wz[i],     p.inv_mass_contact[i]};
-}
-inline void fill_pair_state(const OwnerState& a, const Particles& p, const MinimumImage& image,
+// that turns SoA state into a PairState (minimum image included; hot loops
+// pass the box's MinimumImage, hoisted).
+inline void fill_pair_state(const Particles& p, const MinimumImage& image, std::size_t i,
                             std::size_t j, PairState& s) {
-  s.dx = image(a.x - p.x[j], 0);
-  s.dy = image(a.y - p.y[j], 1);
-  s.dz = image(a.z - p.z[j], 2);
-  s.ri = a.r;
+  s.dx = image(p.x[i] - p.x[j], 0);
+  s.dy = image(p.y[i] - p.y[j], 1);
+  s.dz = image(p.z[i] - p.z[j], 2);
+  s.ri = p.radius[i];
   s.rj = p.radius[j];
-  s.vx = a.vx - p.vx[j];
-  s.vy = a.vy - p.vy[j];
-  s.vz = a.vz - p.vz[j];
-  s.wix = a.wx; s.wiy = a.wy; s.wiz = a.wz;
+  s.vx = p.vx[i] - p.vx[j];
+  s.vy = p.vy[i] - p.vy[j];
+  s.vz = p.vz[i] - p.vz[j];
+  s.wix = p.wx[i]; s.wiy = p.wy[i]; s.wiz = p.wz[i];
   s.wjx = p.wx[j]; s.wjy = p.wy[j]; s.wjz = p.wz[j];
-  s.inv_mass_sum = a.inv_mass + p.inv_mass_contact[j];
+  s.inv_mass_sum = p.inv_mass_contact[i] + p.inv_mass_contact[j];
 }
 inline void fill_pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j,
                             PairState& s) {
-  fill_pair_state(owner_state(p, i), p, MinimumImage(box), j, s);
+  fill_pair_state(p, MinimumImage(box), i, j, s);
 }
 inline PairState pair_state(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
   PairState s;
