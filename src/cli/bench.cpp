@@ -106,7 +106,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand(
-      "bench", "Time the steady sheared cell of a case; optionally write the same state for LIGGGHTS");
+      "bench", "Time the steady sheared cell of a case (one JSON line per thread count: rate, list, and step_phases_us, where a step goes); optionally write the same state for LIGGGHTS");
   cmd->add_option("CASE", o->case_path, "case file (TOML)")->required();
   cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
   cmd->add_option("--warmup", o->warmup, "pressure-controlled steps before timing")->check(CLI::Range(1L, 1000000000L));
