@@ -81,7 +81,8 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   // 19 % (R = 3) and 5 % (R = 1) faster (2026-12-16, docs/performance.md).
   sim_.neighbors = neighbor::VerletList({.skin = kSkinPerDiameter * d,
                                          .affine_shear_rate = c.flow.shear_rate,
-                                         .affine_offset_velocity = c.u0()});
+                                         .affine_offset_velocity = c.u0(),
+                                         .contact_skin = kContactSkinPerDiameter * d});
   build_bed_and_walls();
   controller_ = {scales_.controller_gain, c.flow.shear_rate, c.u0(),
                  c.controller.exclusion_radius * scales_.d_i, {0, 0, 0}};

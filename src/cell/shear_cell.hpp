@@ -36,6 +36,7 @@ CellScales cell_scales(const io::CaseSpec& c);
 
 // Neighbour-list skin of the cell, in mean bed diameters d (shear_cell.cpp).
 inline constexpr double kSkinPerDiameter = 0.05;
+inline constexpr double kContactSkinPerDiameter = 0.012;
 
 class ShearCell {
  public:

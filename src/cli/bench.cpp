@@ -178,6 +178,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       omp_set_num_threads(threads);
       std::vector<double> rates, cpu_rates;
       const std::size_t builds0 = sim.neighbors.builds();
+      const std::size_t selections0 = sim.neighbors.selections();
       // Where the steps of each repeat went (the median repeat's is reported).
       std::vector<integrate::Simulation::PhaseTimes> phase_times;
       sim.time_phases = true;
@@ -194,6 +195,20 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
         cpu_rates.push_back(static_cast<double>(o->steps) * sim.particles.size() / cpu);
       }
       sim.time_phases = false;
+      // Listed bulk pairs that touch now: the share of the list the contact
+      // law does real work for (the rest are within the skin only).
+      std::size_t touching = 0;
+      {
+        const auto& p = sim.particles;
+        const auto& nl = sim.neighbors;
+        const MinimumImage image(sim.box);
+        contact::PairState s;
+        for (std::size_t k = 0; k < nl.pair_count(); ++k) {
+          contact::fill_pair_geometry(p, image, nl.owner[k], nl.partner[k], s);
+          const double rs = s.ri + s.rj;
+          touching += s.dx * s.dx + s.dy * s.dy + s.dz * s.dz < rs * rs;
+        }
+      }
       std::vector<double> sorted = rates;
       std::sort(sorted.begin(), sorted.end());
       // Mean microseconds per step in each part of it, in the median repeat
@@ -224,7 +239,10 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                              return v[v.size() / 2];
                            }()},
                           {"neighbor_builds", sim.neighbors.builds() - builds0},
+                          {"contact_list_selections", sim.neighbors.selections() - selections0},
+                          {"candidate_pairs", sim.neighbors.candidate_pair_count()},
                           {"pairs", sim.neighbors.pair_count()},
+                          {"pairs_touching", touching},
                           {"skin", sim.neighbors.settings().skin},
                           {"liggghts_skin", liggghts_skin},
                           {"time_step", sim.dt},

@@ -43,8 +43,12 @@ void Simulation::step(bool sync) {
   const bool rebuild = rebuild_next_step || neighbors.needs_rebuild(particles, time);
   lap(phase_times.rebuild_check);
   if (rebuild) {
+    // A forced rebuild is a full one (the cell search too): a checkpoint
+    // written after it resumes bitwise, since the resumed run starts with one.
+    const bool permuted = rebuild_next_step ? neighbors.build(particles, box, time)
+                                            : neighbors.refresh(particles, box, time);
     rebuild_next_step = false;
-    if (neighbors.build(particles, box, time) && on_reorder) on_reorder(*this);
+    if (permuted && on_reorder) on_reorder(*this);
     lap(phase_times.build);
   }
   intruder_contacts.clear();

@@ -348,27 +348,24 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
       count[i] = nh;
     }
   }
-  first.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) first[i + 1] = first[i] + count[i];
-  partner.clear();
-  partner.reserve(first[n]);
-  for (auto& v : part_partner) partner.insert(partner.end(), v.begin(), v.end());
-  history.assign(3 * partner.size(), 0.0);
-  owner.resize(partner.size());
-#pragma omp parallel for schedule(static) num_threads(nthreads)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-      const auto owner_i = static_cast<std::uint32_t>(i);
-      owner[k] = owner_i;
-      if (by_index) old.bulk(old_index(owner_i), old_index(partner[k]), &history[3 * k]);
-      else buckets.find(owner_i, p.tag[partner[k]], &history[3 * k]);
-    }
-  // Partners of an owner are sorted: its last is its largest.
-  reach.resize(n);
-  for (std::uint32_t i = 0, r = 0; i < n; ++i) {
-    if (first[i + 1] > first[i]) r = std::max(r, partner[first[i + 1] - 1] + 1);
-    reach[i] = r;
+  cand_first_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) cand_first_[i + 1] = cand_first_[i] + count[i];
+  cand_partner_.clear();
+  cand_partner_.reserve(cand_first_[n]);
+  for (auto& v : part_partner) cand_partner_.insert(cand_partner_.end(), v.begin(), v.end());
+  // 5b. The contact list, with the history of the last build's.
+  select_contacts(p, box, !two_level(),
+                  [&](std::uint32_t i, std::uint32_t j, std::uint32_t, double* xi) {
+                    xi[0] = xi[1] = xi[2] = 0.0;
+                    if (by_index) old.bulk(old_index(i), old_index(j), xi);
+                    else buckets.find(i, p.tag[j], xi);
+                  });
+  if (!two_level()) {
+    // One level: the candidates are the contact list.
+    cand_first_ = {};
+    cand_partner_ = {};
   }
+  slot_.assign(cand_partner_.size(), 0);
 
   // 6. Intruder pairs, searched over a stencil wide enough for its radius.
   tracked_i.clear();
@@ -411,24 +408,138 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+  if (two_level()) {
+    x1_ = x0_;
+    y1_ = y0_;
+    z1_ = z0_;
+  }
   tags_ = p.tag;
-  build_time_ = time;
+  build_time_ = select_time_ = time;
   ++builds_;
+  ++selections_;
   return permuted;
 }
 
-bool VerletList::needs_rebuild(const Particles& p, double time) const {
+template <class Carry>
+void VerletList::select_contacts(const Particles& p, const Box& box, bool take_all,
+                                 const Carry& carry) {
   const std::size_t n = p.size();
-  if (x0_.size() != n) return true;
+  const MinimumImage image(box);
+  const double skin = settings_.contact_skin;
+  const int nthreads = threads_for(n);
+  select_count_.resize(n);
+  select_part_.resize(nthreads);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const int T = omp_get_num_threads();
+    const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
+    auto& out = select_part_[t];  // candidates kept
+    out.resize(cand_first_[hi] - cand_first_[lo]);
+    const double* px = p.x.data(); const double* py = p.y.data(); const double* pz = p.z.data();
+    const double* pr = p.radius.data();
+    std::uint32_t m = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t m0 = m;
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
+      // Branch-free, as the cell search: kept or not is random.
+      for (std::uint32_t k = cand_first_[i]; k < cand_first_[i + 1]; ++k) {
+        const std::uint32_t j = cand_partner_[k];
+        const double dx = image(xi - px[j], 0);
+        const double dy = image(yi - py[j], 1);
+        const double dz = image(zi - pz[j], 2);
+        const double cut = ri + pr[j] + skin;
+        out[m] = k;
+        m += take_all | (dx * dx + dy * dy + dz * dz < cut * cut);
+      }
+      select_count_[i] = m - m0;
+    }
+    out.resize(m);
+  }
+  first.resize(n + 1);
+  first[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] = first[i] + select_count_[i];
+  const std::size_t total = first[n];
+  partner.resize(total);
+  cand_of_.resize(total);
+  {
+    std::size_t at = 0;
+    for (const auto& v : select_part_)
+      for (std::uint32_t k : v) {
+        partner[at] = cand_partner_[k];
+        cand_of_[at++] = k;
+      }
+  }
+  history.resize(3 * total);  // every entry is written by `carry`
+  owner.resize(total);
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
+      const auto owner_i = static_cast<std::uint32_t>(i);
+      owner[k] = owner_i;
+      carry(owner_i, partner[k], cand_of_[k], &history[3 * k]);
+    }
+  if (!two_level()) cand_of_ = {};
+  // Partners of an owner are sorted: its last is its largest.
+  reach.resize(n);
+  for (std::uint32_t i = 0, r = 0; i < n; ++i) {
+    if (first[i + 1] > first[i]) r = std::max(r, partner[first[i + 1] - 1] + 1);
+    reach[i] = r;
+  }
+}
+
+bool VerletList::refresh(Particles& p, const Box& box, double time) {
+  // The candidates still hold every pair that could be within contact_skin
+  // now (closed by less than skin - contact_skin since the cell search)?
+  if (!two_level() || x0_.size() != p.size() || tags_ != p.tag ||
+      displaced(p, x0_, y0_, z0_, time - build_time_, settings_.skin - settings_.contact_skin))
+    return build(p, box, time);
+  // Then only the contact list is selected again. The history of a kept
+  // pair is found through its candidate index: slot_[k] is 1 + its place in
+  // the old list, 0 if it was not listed, and row 0 of the old history is
+  // zero (a pair not listed is not touching), so that the carry has no
+  // branch; slot_ is all zero again afterwards. A pair that leaves the list
+  // is not touching (its history is 0).
+  old_history_.resize(3 * (partner.size() + 1));
+  old_history_[0] = old_history_[1] = old_history_[2] = 0.0;
+  std::copy(history.begin(), history.end(), old_history_.begin() + 3);
+  slot_.resize(cand_partner_.size(), 0);
+  for (std::size_t q = 0; q < cand_of_.size(); ++q) slot_[cand_of_[q]] = static_cast<std::uint32_t>(q + 1);
+  old_cand_.swap(cand_of_);
+  const double* oh = old_history_.data();
+  const std::uint32_t* slot = slot_.data();
+  select_contacts(p, box, false, [=](std::uint32_t, std::uint32_t, std::uint32_t k, double* xi) {
+    const std::size_t s = 3 * static_cast<std::size_t>(slot[k]);
+    xi[0] = oh[s]; xi[1] = oh[s + 1]; xi[2] = oh[s + 2];
+  });
+  for (std::uint32_t k : old_cand_) slot_[k] = 0;
+  std::copy(p.x.begin(), p.x.end(), x1_.begin());
+  std::copy(p.y.begin(), p.y.end(), y1_.begin());
+  std::copy(p.z.begin(), p.z.end(), z1_.begin());
+  select_time_ = time;
+  ++selections_;
+  return false;
+}
+
+bool VerletList::needs_rebuild(const Particles& p, double time) const {
+  if (x0_.size() != p.size()) return true;
+  if (two_level()) return displaced(p, x1_, y1_, z1_, time - select_time_, settings_.contact_skin);
+  return displaced(p, x0_, y0_, z0_, time - build_time_, settings_.skin);
+}
+
+bool VerletList::displaced(const Particles& p, const std::vector<double>& x0v,
+                           const std::vector<double>& y0v, const std::vector<double>& z0v,
+                           double elapsed, double margin) const {
+  const std::size_t n = p.size();
   const double g = settings_.affine_shear_rate;
   const double u0 = settings_.affine_offset_velocity;
-  const double dt = time - build_time_;
+  const double dt = elapsed;
   // The two largest displacements relative to the streaming flow bound the
   // relative displacement of any pair (M1 + M2); the streaming velocity
   // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).
   double m1 = 0.0, m2 = 0.0;  // squared
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
-  const double* x0 = x0_.data(); const double* y0 = y0_.data(); const double* z0 = z0_.data();
+  const double* x0 = x0v.data(); const double* y0 = y0v.data(); const double* z0 = z0v.data();
   // Squared displacement of particle k relative to the streaming flow.
   const auto disp2 = [=](std::size_t k) {
     const double dx = x[k] - x0[k] - (g * z0[k] + u0) * dt;
@@ -461,7 +572,7 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
     }
   }
   const double M = std::sqrt(m1) + std::sqrt(m2);
-  return M + std::abs(g) * dt * (max_pair_cutoff_ + M) >= settings_.skin;
+  return M + std::abs(g) * dt * (max_pair_cutoff_ + M) >= margin;
 }
 
 }  // namespace granlift::neighbor

@@ -29,6 +29,16 @@ struct NeighborSettings {
   double affine_shear_rate = 0.0;  // 1/s
   double affine_offset_velocity = 0.0;  // m/s: u = affine_shear_rate * z + this
   bool spatial_sort = true;        // reorder particles by cell at each build
+  // Two-level list (if 0 < contact_skin < skin): the cell search lists the
+  // candidate pairs, closer than r_i + r_j + skin, and from them the contact
+  // list, closer than r_i + r_j + contact_skin, is selected again whenever
+  // displacements since the last selection could have brought an unlisted
+  // pair into contact; the cell search is redone only once they could have
+  // brought an unlisted candidate within contact_skin. The force sweep
+  // goes over the contact list only: in a dense bed ~40 % of the pairs
+  // within a 0.05 d skin do not touch, and most of those are not within
+  // 0.01 d either. 0: one level, the cell search's list is the contact list.
+  double contact_skin = 0.0;  // m
 };
 
 class VerletList {
@@ -48,12 +58,24 @@ class VerletList {
   // are not).
   bool build(Particles& p, const Box& box, double time);
 
-  // True if some unlisted pair may have come into contact since the build.
+  // True if some unlisted pair may have come into contact since the build
+  // (two-level: since the contact list was last selected).
   bool needs_rebuild(const Particles& p, double time) const;
+  // What a step does when needs_rebuild says so: two-level, the contact
+  // list is selected again from the candidates if they are still good
+  // enough, else (and one-level) build(). Returns build()'s value.
+  bool refresh(Particles& p, const Box& box, double time);
+  bool two_level() const {
+    return settings_.contact_skin > 0.0 && settings_.contact_skin < settings_.skin;
+  }
 
-  std::size_t pair_count() const { return partner.size(); }
+  std::size_t pair_count() const { return partner.size(); }  // bulk pairs of the contact list
+  std::size_t candidate_pair_count() const {
+    return two_level() ? cand_partner_.size() : partner.size();
+  }
   std::size_t tracked_pair_count() const { return tracked_i.size(); }
-  std::size_t builds() const { return builds_; }
+  std::size_t builds() const { return builds_; }          // cell searches
+  std::size_t selections() const { return selections_; }  // contact lists selected (builds too)
   double last_build_time() const { return build_time_; }
 
   // Contacts with non-zero history, as (tag_i, tag_j, xi seen from i), by
@@ -67,7 +89,8 @@ class VerletList {
   // checkpoint. Entries whose pair is not listed are dropped.
   void import_history(const Particles& p, const std::vector<HistoryEntry>& h);
 
-  // Bulk half list (CSR): partners of i are partner[first[i] .. first[i+1]).
+  // Bulk half list (CSR), the contact list: partners of i are
+  // partner[first[i] .. first[i+1]).
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> partner;
   std::vector<std::uint32_t> owner;  // i of bulk pair k (first[] inverted): flat pair loops
@@ -81,7 +104,25 @@ class VerletList {
 
  private:
   NeighborSettings settings_;
-  std::vector<double> x0_, y0_, z0_;
+  // Selects the contact list from the candidates (or takes them all, one
+  // level); `carry(i, j, k, xi)` gives the history of new pair (i, j),
+  // candidate k.
+  template <class Carry>
+  void select_contacts(const Particles& p, const Box& box, bool take_all, const Carry& carry);
+  // The displacement criterion against reference positions r0 taken
+  // `elapsed` seconds ago: could some pair have closed by `margin`?
+  bool displaced(const Particles& p, const std::vector<double>& x0, const std::vector<double>& y0,
+                 const std::vector<double>& z0, double elapsed, double margin) const;
+  std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
+  std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
+  // Scratch of the selection, kept between calls (no allocation per step).
+  std::vector<std::uint32_t> select_count_, slot_, old_cand_;
+  std::vector<std::vector<std::uint32_t>> select_part_;
+  std::vector<double> old_history_;
+  std::vector<double> x0_, y0_, z0_;  // positions at the cell search
+  std::vector<double> x1_, y1_, z1_;  // positions at the selection, two-level
+  double select_time_ = 0.0;
+  std::size_t selections_ = 0;
   std::vector<std::uint32_t> tags_;  // p.tag at the last build: history is carried by index if unchanged
   double build_time_ = 0.0;
   double max_pair_cutoff_ = 0.0;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iostream>
 #include <map>
 #include <random>
 #include <set>
@@ -174,4 +175,135 @@ void expect_history_carried(bool shuffle) {
 TEST(VerletList, HistorySurvivesRebuildsAndReordering) {
   expect_history_carried(false);
   expect_history_carried(true);
+}
+
+// Two-level list: the cell search lists candidates within `skin`, the force
+// sweep's list is the pairs within `contact_skin`, selected again from the
+// candidates as particles move.
+TEST(VerletList, TwoLevelListsEqualBruteForce) {
+  Box box;
+  const ::Setup s{0.042, 0.036, 0.07, 2500};
+  Particles p = random_particles(s, box, 11);
+  neighbor::VerletList list({.skin = 1e-3, .contact_skin = 2.5e-4});
+  ASSERT_TRUE(list.two_level());
+  list.build(p, box, 0.0);
+  PairSet contact;
+  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
+      ASSERT_GT(list.partner[k], i);
+      ASSERT_EQ(list.owner[k], i);
+      contact.insert(std::minmax(p.tag[i], p.tag[list.partner[k]]));
+    }
+  EXPECT_EQ(contact, brute_force(p, box, 2.5e-4, false));
+  EXPECT_EQ(list.candidate_pair_count(), brute_force(p, box, 1e-3, false).size());
+  EXPECT_LT(list.pair_count(), list.candidate_pair_count());
+  // The intruder's pairs come from the cell search, with the full skin.
+  PairSet tracked;
+  for (std::size_t k = 0; k < list.tracked_i.size(); ++k)
+    tracked.insert(std::minmax(p.tag[list.tracked_i[k]], p.tag[list.tracked_j[k]]));
+  EXPECT_EQ(tracked, brute_force(p, box, 1e-3, true));
+}
+
+TEST(VerletList, TwoLevelListStaysCompleteAndKeepsHistoryAsParticlesMove) {
+  // Particles stream with a shear flow u = g z plus random motion; each
+  // step the list is refreshed when it says so, as Simulation::step does.
+  // Every touching pair must be listed at every step, the contact list must
+  // be selected more often than the cells are searched, and a pair kept by
+  // a selection keeps its history exactly (a new one starts from zero).
+  Box box;
+  const ::Setup s{0.042, 0.036, 0.07, 2500};
+  Particles p = random_particles(s, box, 7);
+  const double g = 20.0;  // 1/s
+  neighbor::VerletList list({.skin = 1e-3, .affine_shear_rate = g, .contact_skin = 2e-4});
+  list.build(p, box, 0.0);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> vx(p.size()), vy(p.size()), vz(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    vx[i] = 0.05 * u(rng); vy[i] = 0.05 * u(rng); vz[i] = 0.05 * u(rng);  // m/s
+  }
+  const double dt = 4e-5;
+  std::size_t kept = 0, fresh = 0;
+  for (int step = 1; step <= 200; ++step) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] += (vx[i] + g * p.z[i]) * dt;
+      p.y[i] += vy[i] * dt;
+      p.z[i] += vz[i] * dt;
+    }
+    const double t = step * dt;
+    if (list.needs_rebuild(p, t)) {
+      // Mark every listed pair's history, refresh, and check the carry.
+      std::uniform_real_distribution<double> h(0.5, 1.5);
+      for (double& v : list.history) v = h(rng);
+      const HistoryMap before = history_by_tag(p, list);
+      const std::size_t builds = list.builds();
+      list.refresh(p, box, t);
+      if (list.builds() == builds)
+        for (const auto& [key, xi] : history_by_tag(p, list)) {
+          const auto was = before.find(key);
+          if (was != before.end()) {
+            EXPECT_EQ(xi, was->second);
+            ++kept;
+          } else {
+            EXPECT_EQ(xi, (std::array<double, 3>{0.0, 0.0, 0.0}));
+            ++fresh;
+          }
+        }
+    }
+    if (step % 4) continue;  // the brute-force check is the test's cost
+    PairSet listed;
+    for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+      for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k)
+        listed.insert(std::minmax(p.tag[i], p.tag[list.partner[k]]));
+    for (const auto& pair : brute_force(p, box, 0.0, false))
+      ASSERT_TRUE(listed.count(pair)) << "touching pair not listed at step " << step;
+  }
+  EXPECT_GE(list.builds(), 3u) << "the test must cross cell searches";
+  EXPECT_GE(list.selections(), 2 * list.builds()) << "and selections between them";
+  EXPECT_GT(kept, 1000u);
+  EXPECT_GT(fresh, 10u);
+}
+
+TEST(VerletList, TwoLevelListCatchesAHeadOnApproach) {
+  // The displacement bound is tight for two spheres flying at each other:
+  // starting just further apart than the skin (not even candidates), they must
+  // be in the contact list from the step they touch on. This fails if the
+  // cell search waits too long (a margin above skin - contact_skin) or the
+  // selection does.
+  // Start gaps in steps of 7 um: some selection then finds the pair just
+  // outside contact_skin, or a cell search just outside the skin.
+  for (int offset = 0; offset < 40; ++offset)
+  for (double v : {0.02, 2.0}) {  // m/s each
+    SCOPED_TRACE(testing::Message() << "speed " << v << ", offset " << offset);
+    Box box;
+    box.lo = {0.0, 0.0, 0.0};
+    box.hi = {0.05, 0.05, 0.05};
+    box.periodic = {true, true, false};
+    Particles p;
+    const double r = 0.0025, skin = 1e-3;
+    const double half_gap = 0.5 * skin + 1e-6 + 3.5e-6 * offset;
+    p.add(Kind::Bed, 0, r, 2500.0, {0.025 - r - half_gap, 0.025, 0.025});
+    p.add(Kind::Bed, 0, r, 2500.0, {0.025 + r + half_gap, 0.025, 0.025});
+    p.add(Kind::Bed, 0, r, 2500.0, {0.005, 0.005, 0.005});
+    neighbor::VerletList list({.skin = skin, .contact_skin = 1e-4});
+    list.build(p, box, 0.0);
+    ASSERT_EQ(list.candidate_pair_count(), 0u);
+    const double dt = 2e-6 / v;  // 2 um per step each
+    bool touched = false;
+    for (int step = 1; step <= 1000 && !touched; ++step) {
+      // By tag: a build may re-sort the particles.
+      const std::size_t a = p.find_tag(0), b = p.find_tag(1);
+      p.x[a] += v * dt;
+      p.x[b] -= v * dt;
+      if (list.needs_rebuild(p, step * dt)) list.refresh(p, box, step * dt);
+      touched = std::abs(p.x[p.find_tag(1)] - p.x[p.find_tag(0)]) < 2.0 * r;
+      if (touched) {
+        ASSERT_EQ(list.pair_count(), 1u) << "touching at step " << step << " but not listed";
+        EXPECT_EQ(p.tag[list.owner[0]] + p.tag[list.partner[0]], 1u);
+      }
+    }
+    EXPECT_TRUE(touched);
+    EXPECT_GE(list.builds(), 2u);
+    EXPECT_GE(list.selections(), list.builds() + 5);
+  }
 }
