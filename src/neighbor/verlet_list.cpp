@@ -129,8 +129,13 @@ struct HistoryBuckets {
 // the history of a pair is looked up among the old partners of whichever
 // of its particles was the owner (xi_ji = -xi_ij exactly, as in HistoryBuckets).
 struct OldLists {
-  std::vector<std::uint32_t> first, partner, tracked_i, tracked_j;
-  std::vector<double> history, tracked_history;
+  // The bulk lists are the VerletList's own spare buffers (swapped, not
+  // freed: reallocated, a list of 10 MB costs its page faults every build).
+  const std::vector<std::uint32_t>& first;
+  const std::vector<std::uint32_t>& partner;
+  const std::vector<double>& history;
+  std::vector<std::uint32_t> tracked_i, tracked_j;
+  std::vector<double> tracked_history;
   static void put(const double* from, bool flip, double* to) {
     for (int c = 0; c < 3; ++c) to[c] = flip ? -from[c] : from[c];
   }
@@ -205,12 +210,12 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   // the ones of the last build (same tags at the same indices: only moved,
   // and permuted by this list), else by tag (export, then buckets).
   const bool by_index = first.size() == n + 1 && tags_ == p.tag;
-  OldLists old;
+  OldLists old{old_first_, old_partner_, old_history_, {}, {}, {}};
   std::vector<HistoryEntry> saved;
   if (by_index) {
-    old.first.swap(first);
-    old.partner.swap(partner);
-    old.history.swap(history);
+    old_first_.swap(first);
+    old_partner_.swap(partner);
+    old_history_.swap(history);
     old.tracked_i.swap(tracked_i);
     old.tracked_j.swap(tracked_j);
     old.tracked_history.swap(tracked_history);
@@ -496,21 +501,20 @@ bool VerletList::refresh(Particles& p, const Box& box, double time) {
     return build(p, box, time);
   // Then only the contact list is selected again. The history of a kept
   // pair is found through its candidate index: slot_[k] is 1 + its place in
-  // the old list, 0 if it was not listed, and row 0 of the old history is
-  // zero (a pair not listed is not touching), so that the carry has no
-  // branch; slot_ is all zero again afterwards. A pair that leaves the list
-  // is not touching (its history is 0).
-  old_history_.resize(3 * (partner.size() + 1));
-  old_history_[0] = old_history_[1] = old_history_[2] = 0.0;
-  std::copy(history.begin(), history.end(), old_history_.begin() + 3);
+  // the old list, 0 if it was not listed (a pair not listed is not
+  // touching: history 0), so that the carry has no branch; slot_ is all
+  // zero again afterwards. A pair that leaves the list is not touching.
+  old_history_.swap(history);
   slot_.resize(cand_partner_.size(), 0);
   for (std::size_t q = 0; q < cand_of_.size(); ++q) slot_[cand_of_[q]] = static_cast<std::uint32_t>(q + 1);
   old_cand_.swap(cand_of_);
+  static constexpr double kNone[3] = {0.0, 0.0, 0.0};
   const double* oh = old_history_.data();
   const std::uint32_t* slot = slot_.data();
   select_contacts(p, box, false, [=](std::uint32_t, std::uint32_t, std::uint32_t k, double* xi) {
-    const std::size_t s = 3 * static_cast<std::size_t>(slot[k]);
-    xi[0] = oh[s]; xi[1] = oh[s + 1]; xi[2] = oh[s + 2];
+    const std::size_t s = slot[k];
+    const double* from = (s ? oh : kNone) + 3 * (s ? s - 1 : 0);  // selects, no branch
+    xi[0] = from[0]; xi[1] = from[1]; xi[2] = from[2];
   });
   for (std::uint32_t k : old_cand_) slot_[k] = 0;
   std::copy(p.x.begin(), p.x.end(), x1_.begin());

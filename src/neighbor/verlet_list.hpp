@@ -116,7 +116,7 @@ class VerletList {
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).
-  std::vector<std::uint32_t> select_count_, slot_, old_cand_;
+  std::vector<std::uint32_t> select_count_, slot_, old_cand_, old_first_, old_partner_;
   std::vector<std::vector<std::uint32_t>> select_part_;
   std::vector<double> old_history_;
   std::vector<double> x0_, y0_, z0_;  // positions at the cell search
