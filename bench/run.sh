@@ -12,7 +12,7 @@
 # threads (one warm-up); `--from R=RUNDIR` starts case R instead from the last
 # checkpoint of `granlift run ... --out RUNDIR` (a developed shearing state,
 # e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks
-# (neighbour skin 0.1 d unless --liggghts-skin; granlift uses its own, 0.05 d). Prints a table
+# (neighbour skin 0.1 d unless --liggghts-skin; granlift uses its own, 0.1 d for its cell search and 0.012 d for its contact list). Prints a table
 # and one JSON object per measurement (bench/out/results.jsonl). `--rounds K`
 # repeats the granlift/LIGGGHTS sequence K times, alternating the codes, and
 # reports each round's ratios and their median: on a shared machine whose

@@ -75,10 +75,14 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   sim_.box.lo = {-0.5 * scales_.length, -0.5 * scales_.width, -1.0};
   sim_.box.hi = {0.5 * scales_.length, 0.5 * scales_.width, 1.0};
   sim_.box.periodic = {true, true, false};
-  // Skin 0.05 d; displacements measured against the imposed streaming flow,
-  // so that a list lasts ~70 steps at R = 3 even so. Against 0.1 d it lists
-  // 14 % fewer pairs (R = 3: 507k vs 588k) for twice the builds, and ran
-  // 19 % (R = 3) and 5 % (R = 1) faster (2026-12-16, docs/performance.md).
+  // Two-level list: the cells are searched with a skin of 0.1 d (LIGGGHTS'
+  // usual one), and the force sweep goes over the pairs within 0.012 d,
+  // selected again from those every ~18 steps; displacements are measured
+  // against the imposed streaming flow. In a dense bed 40 % of the pairs
+  // within 0.05 d do not touch (R = 1: 11.2k of 18.5k touch), within 0.012
+  // d 25 % (14.9k). Against the one-level list of 0.05 d: R = 1 +15 %, R = 3
+  // +7 to +10 % on one thread; 0.008, 0.016 and 0.02 d were no better, nor
+  // were outer skins of 0.05 to 0.085 d (2026-12-18, docs/performance.md).
   sim_.neighbors = neighbor::VerletList({.skin = kSkinPerDiameter * d,
                                          .affine_shear_rate = c.flow.shear_rate,
                                          .affine_offset_velocity = c.u0(),

@@ -34,8 +34,9 @@ struct CellScales {
 };
 CellScales cell_scales(const io::CaseSpec& c);
 
-// Neighbour-list skin of the cell, in mean bed diameters d (shear_cell.cpp).
-inline constexpr double kSkinPerDiameter = 0.05;
+// Neighbour-list skins of the cell, in mean bed diameters d (shear_cell.cpp):
+// the cell search's and the contact list's (two-level list).
+inline constexpr double kSkinPerDiameter = 0.1;
 inline constexpr double kContactSkinPerDiameter = 0.012;
 
 class ShearCell {

@@ -125,7 +125,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                   "write data.lmp and in.shear for LIGGGHTS (same state, same settings) here");
   cmd->add_option("--liggghts-skin", o->liggghts_skin,
                   "LIGGGHTS' neighbour skin in m (default 0.1 d, the usual DEM choice and "
-                  "LIGGGHTS' faster one here; granlift's own is 0.05 d, see docs/performance.md)")
+                  "LIGGGHTS' faster one here; granlift's own is 0.1 d for its cell search and 0.012 d for its contact list, see docs/performance.md)")
       ->check(CLI::Range(0.0, 1.0));
   cmd->callback([o, &ctx]() {
     io::CaseSpec c;

@@ -434,13 +434,17 @@ void VerletList::select_contacts(const Particles& p, const Box& box, bool take_a
   const int nthreads = threads_for(n);
   select_count_.resize(n);
   select_part_.resize(nthreads);
+  select_total_.assign(nthreads + 1, 0);
+  first.resize(n + 1);
+  // In one parallel region: each thread tests its owners' candidates, then
+  // (once all counts are in) writes its part of the list and its history.
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
     const int T = omp_get_num_threads();
     const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-    auto& out = select_part_[t];  // candidates kept
-    out.resize(cand_first_[hi] - cand_first_[lo]);
+    auto& kept = select_part_[t];  // candidates kept
+    kept.resize(cand_first_[hi] - cand_first_[lo]);
     const double* px = p.x.data(); const double* py = p.y.data(); const double* pz = p.z.data();
     const double* pr = p.radius.data();
     std::uint32_t m = 0;
@@ -454,36 +458,36 @@ void VerletList::select_contacts(const Particles& p, const Box& box, bool take_a
         const double dy = image(yi - py[j], 1);
         const double dz = image(zi - pz[j], 2);
         const double cut = ri + pr[j] + skin;
-        out[m] = k;
+        kept[m] = k;
         m += take_all | (dx * dx + dy * dy + dz * dz < cut * cut);
       }
       select_count_[i] = m - m0;
     }
-    out.resize(m);
-  }
-  first.resize(n + 1);
-  first[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) first[i + 1] = first[i] + select_count_[i];
-  const std::size_t total = first[n];
-  partner.resize(total);
-  cand_of_.resize(total);
-  {
-    std::size_t at = 0;
-    for (const auto& v : select_part_)
-      for (std::uint32_t k : v) {
-        partner[at] = cand_partner_[k];
-        cand_of_[at++] = k;
-      }
-  }
-  history.resize(3 * total);  // every entry is written by `carry`
-  owner.resize(total);
-#pragma omp parallel for schedule(static) num_threads(nthreads)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = first[i]; k < first[i + 1]; ++k) {
-      const auto owner_i = static_cast<std::uint32_t>(i);
-      owner[k] = owner_i;
-      carry(owner_i, partner[k], cand_of_[k], &history[3 * k]);
+    select_total_[t + 1] = m;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int q = 0; q < T; ++q) select_total_[q + 1] += select_total_[q];
+      const std::size_t total = select_total_[T];
+      partner.resize(total);
+      cand_of_.resize(total);
+      owner.resize(total);
+      history.resize(3 * total);  // every entry is written by `carry`
+      first[n] = static_cast<std::uint32_t>(total);
     }
+    std::uint32_t at = select_total_[t], e = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      first[i] = at;
+      const auto owner_i = static_cast<std::uint32_t>(i);
+      for (std::uint32_t c = 0; c < select_count_[i]; ++c, ++at) {
+        const std::uint32_t k = kept[e++];
+        partner[at] = cand_partner_[k];
+        cand_of_[at] = k;
+        owner[at] = owner_i;
+        carry(owner_i, partner[at], k, &history[3 * static_cast<std::size_t>(at)]);
+      }
+    }
+  }
   if (!two_level()) cand_of_ = {};
   // Partners of an owner are sorted: its last is its largest.
   reach.resize(n);

@@ -37,7 +37,7 @@ struct NeighborSettings {
   // brought an unlisted candidate within contact_skin. The force sweep
   // goes over the contact list only: in a dense bed ~40 % of the pairs
   // within a 0.05 d skin do not touch, and most of those are not within
-  // 0.01 d either. 0: one level, the cell search's list is the contact list.
+  // 0.012 d either. 0: one level, the cell search's list is the contact list.
   double contact_skin = 0.0;  // m
 };
 
@@ -116,7 +116,8 @@ class VerletList {
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).
-  std::vector<std::uint32_t> select_count_, slot_, old_cand_, old_first_, old_partner_;
+  std::vector<std::uint32_t> select_count_, select_total_, slot_, old_cand_, old_first_,
+      old_partner_;
   std::vector<std::vector<std::uint32_t>> select_part_;
   std::vector<double> old_history_;
   std::vector<double> x0_, y0_, z0_;  // positions at the cell search
