@@ -217,7 +217,8 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
       {"wall_seconds", wall_seconds},
       {"threads", omp_get_max_threads()},
       {"resumed", resumed},
-      {"neighbor_builds", sim.neighbors.builds()}};
+      {"neighbor_builds", sim.neighbors.builds()},
+      {"contact_list_selections", sim.neighbors.selections()}};
   {
     // The linear profile away from the intruder (|z| > exclusion radius) and
     // the walls (4 d): slope vs gamma0, zero vs -u0/gamma0.

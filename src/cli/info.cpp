@@ -39,11 +39,14 @@ void add_info_command(CLI::App& app, CommandContext& ctx) {
     auto& sim = cell.sim();
     sim.setup();
     const double steps = static_cast<double>(cell.total_steps());
-    // Memory: particle arrays (~19 doubles + 4 bytes each), the Verlet list
-    // (4 B partner + 24 B history per pair), per-thread force buffers.
+    // Memory: particle arrays (~19 doubles + 4 bytes each); the contact list
+    // (partner, owner, candidate index, 24 B history) and its spare copy
+    // for the next selection; the candidates (partner, slot); the reference
+    // positions of both levels; per-thread force buffers.
     const double pairs = static_cast<double>(sim.neighbors.pair_count());
-    const double mem = n.total * (19 * 8.0 + 7.0) + pairs * 28.0 +
-                       omp_get_max_threads() * n.total * 48.0 + 3 * n.total * 8.0;
+    const double candidates = static_cast<double>(sim.neighbors.candidate_pair_count());
+    const double mem = n.total * (19 * 8.0 + 7.0) + pairs * 2 * 36.0 + candidates * 8.0 +
+                       omp_get_max_threads() * n.total * 48.0 + 6 * n.total * 8.0;
     std::cout << fmt::format("case {}\n", o->case_path);
     std::cout << fmt::format("  particles          {} total: {} bed, {} wall, 1 intruder\n", n.total,
                              n.bed, n.wall);
@@ -67,8 +70,9 @@ void add_info_command(CLI::App& app, CommandContext& ctx) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = o->timing_steps * n.total / el;
       std::cout << fmt::format("  speed              {:.3g} particle-steps/s on {} threads ({} steps timed, "
-                               "{} neighbour-list builds)\n",
-                               rate, omp_get_max_threads(), o->timing_steps, sim.neighbors.builds());
+                               "{} neighbour cell searches, {} contact-list selections)\n",
+                               rate, omp_get_max_threads(), o->timing_steps, sim.neighbors.builds(),
+                               sim.neighbors.selections());
       std::cout << fmt::format("  estimated run time {:.2f} h\n", steps * n.total / rate / 3600.0);
     }
     ctx.exit_code = 0;
