@@ -77,7 +77,7 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   sim_.box.periodic = {true, true, false};
   // Two-level list: the cells are searched with a skin of 0.1 d (LIGGGHTS'
   // usual one), and the force sweep goes over the pairs within 0.012 d,
-  // selected again from those every ~18 steps; displacements are measured
+  // selected again from those every 13-18 steps; displacements are measured
   // against the imposed streaming flow. In a dense bed 40 % of the pairs
   // within 0.05 d do not touch (R = 1: 11.2k of 18.5k touch), within 0.012
   // d 25 % (14.9k). Against the one-level list of 0.05 d: R = 1 +15 %, R = 3

@@ -36,7 +36,7 @@ struct NeighborSettings {
   // pair into contact; the cell search is redone only once they could have
   // brought an unlisted candidate within contact_skin. The force sweep
   // goes over the contact list only: in a dense bed ~40 % of the pairs
-  // within a 0.05 d skin do not touch, and most of those are not within
+  // within a 0.05 d skin do not touch, and half of those are not within
   // 0.012 d either. 0: one level, the cell search's list is the contact list.
   double contact_skin = 0.0;  // m
 };
