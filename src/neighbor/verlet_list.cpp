@@ -508,8 +508,7 @@ bool VerletList::refresh(Particles& p, const Box& box, double time) {
   // the old list, 0 if it was not listed (a pair not listed is not
   // touching: history 0), so that the carry has no branch; slot_ is all
   // zero again afterwards. A pair that leaves the list is not touching.
-  old_history_.swap(history);
-  slot_.resize(cand_partner_.size(), 0);
+  old_history_.swap(history);  // slot_ has the candidates' size since build()
   for (std::size_t q = 0; q < cand_of_.size(); ++q) slot_[cand_of_[q]] = static_cast<std::uint32_t>(q + 1);
   old_cand_.swap(cand_of_);
   static constexpr double kNone[3] = {0.0, 0.0, 0.0};
@@ -537,11 +536,10 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
 
 bool VerletList::displaced(const Particles& p, const std::vector<double>& x0v,
                            const std::vector<double>& y0v, const std::vector<double>& z0v,
-                           double elapsed, double margin) const {
+                           double dt, double margin) const {
   const std::size_t n = p.size();
   const double g = settings_.affine_shear_rate;
   const double u0 = settings_.affine_offset_velocity;
-  const double dt = elapsed;
   // The two largest displacements relative to the streaming flow bound the
   // relative displacement of any pair (M1 + M2); the streaming velocity
   // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).

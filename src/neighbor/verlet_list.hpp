@@ -109,10 +109,10 @@ class VerletList {
   // candidate k.
   template <class Carry>
   void select_contacts(const Particles& p, const Box& box, bool take_all, const Carry& carry);
-  // The displacement criterion against reference positions r0 taken
-  // `elapsed` seconds ago: could some pair have closed by `margin`?
+  // The displacement criterion against reference positions r0 taken `dt`
+  // seconds ago: could some pair have closed by `margin`?
   bool displaced(const Particles& p, const std::vector<double>& x0, const std::vector<double>& y0,
-                 const std::vector<double>& z0, double elapsed, double margin) const;
+                 const std::vector<double>& z0, double dt, double margin) const;
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).

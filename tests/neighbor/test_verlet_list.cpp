@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <iostream>
 #include <map>
 #include <random>
 #include <set>
@@ -63,6 +62,25 @@ PairSet brute_force(const Particles& p, const Box& box, double skin, bool tracke
   return s;
 }
 
+// The list's bulk pairs by tag, checked to be a half list in CSR order.
+void listed_pairs(const Particles& p, const neighbor::VerletList& list, PairSet& out) {
+  out.clear();
+  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
+      const std::uint32_t j = list.partner[k];
+      ASSERT_GT(j, i) << "half list: partners come later";
+      ASSERT_EQ(list.owner[k], i);
+      EXPECT_TRUE(out.insert(std::minmax(p.tag[i], p.tag[j])).second) << "pair listed twice";
+    }
+}
+
+PairSet tracked_pairs(const Particles& p, const neighbor::VerletList& list) {
+  PairSet s;
+  for (std::size_t k = 0; k < list.tracked_i.size(); ++k)
+    s.insert(std::minmax(p.tag[list.tracked_i[k]], p.tag[list.tracked_j[k]]));
+  return s;
+}
+
 void expect_exact(const Setup& s, double skin, bool sort) {
   SCOPED_TRACE(testing::Message() << "box " << s.lx << " x " << s.ly << " x " << s.lz << ", skin "
                                   << skin << ", spatial sort " << sort);
@@ -71,20 +89,11 @@ void expect_exact(const Setup& s, double skin, bool sort) {
   neighbor::VerletList list({.skin = skin, .spatial_sort = sort});
   list.build(p, box, 0.0);
   PairSet bulk;
-  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-      const std::uint32_t j = list.partner[k];
-      ASSERT_GT(j, i) << "half list: partners come later";
-      ASSERT_EQ(list.owner[k], i);
-      EXPECT_TRUE(bulk.insert(std::minmax(p.tag[i], p.tag[j])).second) << "pair listed twice";
-    }
+  ASSERT_NO_FATAL_FAILURE(listed_pairs(p, list, bulk));
   const PairSet expected = brute_force(p, box, skin, false);
   EXPECT_GT(expected.size(), 100u);
   EXPECT_EQ(bulk, expected);
-  PairSet tracked;
-  for (std::size_t k = 0; k < list.tracked_i.size(); ++k)
-    tracked.insert(std::minmax(p.tag[list.tracked_i[k]], p.tag[list.tracked_j[k]]));
-  EXPECT_EQ(tracked, brute_force(p, box, skin, true));
+  EXPECT_EQ(tracked_pairs(p, list), brute_force(p, box, skin, true));
 }
 
 }  // namespace
@@ -188,20 +197,12 @@ TEST(VerletList, TwoLevelListsEqualBruteForce) {
   ASSERT_TRUE(list.two_level());
   list.build(p, box, 0.0);
   PairSet contact;
-  for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-    for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
-      ASSERT_GT(list.partner[k], i);
-      ASSERT_EQ(list.owner[k], i);
-      contact.insert(std::minmax(p.tag[i], p.tag[list.partner[k]]));
-    }
+  ASSERT_NO_FATAL_FAILURE(listed_pairs(p, list, contact));
   EXPECT_EQ(contact, brute_force(p, box, 2.5e-4, false));
   EXPECT_EQ(list.candidate_pair_count(), brute_force(p, box, 1e-3, false).size());
   EXPECT_LT(list.pair_count(), list.candidate_pair_count());
   // The intruder's pairs come from the cell search, with the full skin.
-  PairSet tracked;
-  for (std::size_t k = 0; k < list.tracked_i.size(); ++k)
-    tracked.insert(std::minmax(p.tag[list.tracked_i[k]], p.tag[list.tracked_j[k]]));
-  EXPECT_EQ(tracked, brute_force(p, box, 1e-3, true));
+  EXPECT_EQ(tracked_pairs(p, list), brute_force(p, box, 1e-3, true));
 }
 
 TEST(VerletList, TwoLevelListStaysCompleteAndKeepsHistoryAsParticlesMove) {
@@ -252,9 +253,7 @@ TEST(VerletList, TwoLevelListStaysCompleteAndKeepsHistoryAsParticlesMove) {
     }
     if (step % 4) continue;  // the brute-force check is the test's cost
     PairSet listed;
-    for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-      for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k)
-        listed.insert(std::minmax(p.tag[i], p.tag[list.partner[k]]));
+    ASSERT_NO_FATAL_FAILURE(listed_pairs(p, list, listed));
     for (const auto& pair : brute_force(p, box, 0.0, false))
       ASSERT_TRUE(listed.count(pair)) << "touching pair not listed at step " << step;
   }
@@ -272,38 +271,39 @@ TEST(VerletList, TwoLevelListCatchesAHeadOnApproach) {
   // selection does.
   // Start gaps in steps of 7 um: some selection then finds the pair just
   // outside contact_skin, or a cell search just outside the skin.
-  for (int offset = 0; offset < 40; ++offset)
-  for (double v : {0.02, 2.0}) {  // m/s each
-    SCOPED_TRACE(testing::Message() << "speed " << v << ", offset " << offset);
-    Box box;
-    box.lo = {0.0, 0.0, 0.0};
-    box.hi = {0.05, 0.05, 0.05};
-    box.periodic = {true, true, false};
-    Particles p;
-    const double r = 0.0025, skin = 1e-3;
-    const double half_gap = 0.5 * skin + 1e-6 + 3.5e-6 * offset;
-    p.add(Kind::Bed, 0, r, 2500.0, {0.025 - r - half_gap, 0.025, 0.025});
-    p.add(Kind::Bed, 0, r, 2500.0, {0.025 + r + half_gap, 0.025, 0.025});
-    p.add(Kind::Bed, 0, r, 2500.0, {0.005, 0.005, 0.005});
-    neighbor::VerletList list({.skin = skin, .contact_skin = 1e-4});
-    list.build(p, box, 0.0);
-    ASSERT_EQ(list.candidate_pair_count(), 0u);
-    const double dt = 2e-6 / v;  // 2 um per step each
-    bool touched = false;
-    for (int step = 1; step <= 1000 && !touched; ++step) {
-      // By tag: a build may re-sort the particles.
-      const std::size_t a = p.find_tag(0), b = p.find_tag(1);
-      p.x[a] += v * dt;
-      p.x[b] -= v * dt;
-      if (list.needs_rebuild(p, step * dt)) list.refresh(p, box, step * dt);
-      touched = std::abs(p.x[p.find_tag(1)] - p.x[p.find_tag(0)]) < 2.0 * r;
-      if (touched) {
-        ASSERT_EQ(list.pair_count(), 1u) << "touching at step " << step << " but not listed";
-        EXPECT_EQ(p.tag[list.owner[0]] + p.tag[list.partner[0]], 1u);
+  for (int offset = 0; offset < 40; ++offset) {
+    for (double v : {0.02, 2.0}) {  // m/s each
+      SCOPED_TRACE(testing::Message() << "speed " << v << ", offset " << offset);
+      Box box;
+      box.lo = {0.0, 0.0, 0.0};
+      box.hi = {0.05, 0.05, 0.05};
+      box.periodic = {true, true, false};
+      Particles p;
+      const double r = 0.0025, skin = 1e-3;
+      const double half_gap = 0.5 * skin + 1e-6 + 3.5e-6 * offset;
+      p.add(Kind::Bed, 0, r, 2500.0, {0.025 - r - half_gap, 0.025, 0.025});
+      p.add(Kind::Bed, 0, r, 2500.0, {0.025 + r + half_gap, 0.025, 0.025});
+      p.add(Kind::Bed, 0, r, 2500.0, {0.005, 0.005, 0.005});
+      neighbor::VerletList list({.skin = skin, .contact_skin = 1e-4});
+      list.build(p, box, 0.0);
+      ASSERT_EQ(list.candidate_pair_count(), 0u);
+      const double dt = 2e-6 / v;  // 2 um per step each
+      bool touched = false;
+      for (int step = 1; step <= 1000 && !touched; ++step) {
+        // By tag: a build may re-sort the particles.
+        const std::size_t a = p.find_tag(0), b = p.find_tag(1);
+        p.x[a] += v * dt;
+        p.x[b] -= v * dt;
+        if (list.needs_rebuild(p, step * dt)) list.refresh(p, box, step * dt);
+        touched = std::abs(p.x[p.find_tag(1)] - p.x[p.find_tag(0)]) < 2.0 * r;
+        if (touched) {
+          ASSERT_EQ(list.pair_count(), 1u) << "touching at step " << step << " but not listed";
+          EXPECT_EQ(p.tag[list.owner[0]] + p.tag[list.partner[0]], 1u);
+        }
       }
+      EXPECT_TRUE(touched);
+      EXPECT_GE(list.builds(), 2u);
+      EXPECT_GE(list.selections(), list.builds() + 5);
     }
-    EXPECT_TRUE(touched);
-    EXPECT_GE(list.builds(), 2u);
-    EXPECT_GE(list.selections(), list.builds() + 5);
   }
 }
