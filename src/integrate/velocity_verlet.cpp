@@ -2,6 +2,9 @@
 
 #include "core/threads.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 namespace granlift::integrate {
 
 namespace {
@@ -82,7 +85,21 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
 void finish_prescribed(Particles& p, double dt) {
   const State s = state(p);
   const double half = 0.5 * dt;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i)
+  // The prescribed particles are few (walls, intruders) and come in runs:
+  // the DOF bytes are scanned eight at a time and runs of free ones
+  // skipped. A test per particle, mispredicted where walls and bed
+  // particles mix in a cell layer, was 2 % of a step at R = 1.
+  constexpr std::uint64_t kAllFree = 0x0101010101010101ull * kDofAll;
+  const std::size_t n = p.size();
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, s.dof + i, sizeof word);
+    if (word == kAllFree) continue;
+    for (std::size_t k = i; k < i + 8; ++k)
+      if (s.dof[k] != kDofAll) advance_one<2, true>(s, k, half, dt);
+  }
+  for (; i < n; ++i)
     if (s.dof[i] != kDofAll) advance_one<2, true>(s, i, half, dt);
 }
 
