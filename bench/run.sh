@@ -2,25 +2,30 @@
 # granlift vs LIGGGHTS 3.8 on the same steady shearing state, side by side.
 #
 #   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
-#                     [--from R=RUNDIR ...] [--liggghts-skin METRES] [--rounds K]
+#                     [--from R=RUNDIR ...] [--liggghts-skin METRES] [--rounds K] [--core N]
 #
 # For each case (size ratio R of examples/paper-base.toml): granlift builds the
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
 # that exact state for LIGGGHTS (bench/out/R<R>/liggghts/{data.lmp,in.shear}:
 # same particles, sizes, Hertz/history contact model and material, time step,
-# skin, controller) and times `--repeats` x `--steps` steps at 1 and then 2
-# threads (one warm-up); `--from R=RUNDIR` starts case R instead from the last
-# checkpoint of `granlift run ... --out RUNDIR` (a developed shearing state,
-# e.g. after the paper's 2 s + 2 s; no warm-up); LIGGGHTS runs the same steps with 1 and 2 MPI ranks
-# (neighbour skin 0.1 d unless --liggghts-skin; granlift uses its own, 0.1 d for its cell search and 0.012 d for its contact list). Prints a table
-# and one JSON object per measurement (bench/out/results.jsonl). `--rounds K`
-# repeats the granlift/LIGGGHTS sequence K times, alternating the codes, and
-# reports each round's ratios and their median: on a shared machine whose
-# speed drifts by 10-20 % over minutes, a ratio of two runs taken back to
-# back is the robust figure, not either rate alone.
+# skin, controller) and times `--repeats` x `--steps` steps on 1 thread; then
+# LIGGGHTS runs the same steps on 1 MPI rank; then both again on 2 workers.
+# `--from R=RUNDIR` starts case R instead from the last checkpoint of
+# `granlift run ... --out RUNDIR` (a developed shearing state, e.g. after the
+# paper's 2 s + 2 s; no warm-up): every run then starts from that one state.
+# The 1-worker runs of both codes are pinned to the same core (`--core N`,
+# default the last one allowed); on 2 workers each code binds one worker per
+# core. Neighbour skin 0.1 d for LIGGGHTS unless --liggghts-skin; granlift
+# uses its own (0.1 d for its cell search, 0.012 d for its contact list).
+# Prints a table and one JSON object per measurement
+# (bench/out/results.jsonl). `--rounds K` repeats the whole sequence K times
+# and reports each round's ratios and their median: on a shared machine
+# whose speed drifts by 10-20 % over minutes, a ratio of two runs taken back
+# to back is the robust figure, not either rate alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=(); rounds=1
+core=$(taskset -pc $$ | sed 's/.*: *//; s/.*[,-]//')  # the last core this shell may use
 declare -A from=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -29,10 +34,11 @@ while [ $# -gt 0 ]; do
     --warmup) warmup="$2"; shift 2;;
     --repeats) repeats="$2"; shift 2;;
     --rounds) rounds="$2"; shift 2;;
+    --core) core="$2"; shift 2;;
     --liggghts-skin) lskin=(--liggghts-skin "$2"); shift 2;;
     --from) [[ "$2" == *=* ]] || { echo "bench/run.sh: --from wants R=RUNDIR, got '$2'" >&2; exit 2; }
             from["${2%%=*}"]="${2#*=}"; shift 2;;
-    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin, --rounds)" >&2; exit 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin, --rounds, --core)" >&2; exit 2;;
   esac
 done
 command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
@@ -47,32 +53,45 @@ peak_kb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); print $2}' "$
 for R in $cases; do
  for round in $(seq "$rounds"); do
   dir="$out/R$R"; [ "$rounds" -gt 1 ] && dir="$out/R$R/round$round"; mkdir -p "$dir"
-  # One warm-up, then 1 and 2 threads one after the other on the same state.
   if [ -n "${from[$R]:-}" ]; then
     start=("${from[$R]}/case.resolved.toml" --from "${from[$R]}")
   else
     start=(examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup")
   fi
-  OMP_NUM_THREADS=2 /usr/bin/time -v -o "$dir/time-granlift.txt" ./build/granlift bench \
-    "${start[@]}" --steps "$steps" \
-    --repeats "$repeats" --threads 1,2 --liggghts-dir "$dir/liggghts" "${lskin[@]}" > "$dir/granlift.jsonl"
-  python3 - "$dir/granlift.jsonl" "$(peak_kb "$dir/time-granlift.txt")" "$R" "$round" >> "$out/results.jsonl" <<'PY'
+  # Per worker count, granlift then LIGGGHTS back to back (the 5x targets
+  # compare these pairs). One core: both codes pinned to the same core,
+  # $core (Open MPI would bind its one rank to core 0, granlift's thread
+  # would float: on this VM the two cores' speeds differed by up to 20 %
+  # at times). Two: each code's workers bound one per core (Open MPI's
+  # default for its ranks; OMP_PROC_BIND=true for granlift's threads).
+  for w in 1 2; do
+    if [ "$w" -eq 1 ]; then
+      pin=(taskset -c "$core"); gomp=(OMP_NUM_THREADS=1); mpi=(--bind-to none)
+      ldir=(--liggghts-dir "$dir/liggghts" "${lskin[@]}")
+    else
+      pin=(); gomp=(OMP_NUM_THREADS=2 OMP_PROC_BIND=true); mpi=(); ldir=()
+    fi
+    env "${gomp[@]}" "${pin[@]}" /usr/bin/time -v -o "$dir/time-granlift-$w.txt" ./build/granlift bench \
+      "${start[@]}" --steps "$steps" --repeats "$repeats" --threads "$w" "${ldir[@]}" > "$dir/granlift-$w.jsonl"
+    python3 - "$dir/granlift-$w.jsonl" "$(peak_kb "$dir/time-granlift-$w.txt")" "$R" "$round" "$core" >> "$out/results.jsonl" <<'PY'
 import json, sys
 for line in open(sys.argv[1]):
     j = json.loads(line)
-    j["peak_memory_kb"] = int(sys.argv[2])  # the whole process (both thread counts)
+    j["peak_memory_kb"] = int(sys.argv[2])
     j["size_ratio"] = float(sys.argv[3])
     j["round"] = int(sys.argv[4])
+    j["pinned_to_core"] = int(sys.argv[5]) if j["threads"] == 1 else None
     print(json.dumps(j))
 PY
-  for np in 1 2; do
-    (cd "$dir/liggghts" && /usr/bin/time -v -o "../time-liggghts-$np.txt" \
-       mpirun --oversubscribe -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)
+    np=$w
+    (cd "$dir/liggghts" && "${pin[@]}" /usr/bin/time -v -o "../time-liggghts-$np.txt" \
+       mpirun --oversubscribe "${mpi[@]}" -np "$np" liggghts -in in.shear -log "log-$np.lammps" > "stdout-$np.txt" 2>&1)
     cpu=$(awk -F: '/User time|System time/ {s += $2} END {print s}' "$dir/time-liggghts-$np.txt")
-    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" "$cpu" "$round" >> "$out/results.jsonl" <<'PY'
+    python3 - "$dir/liggghts/log-$np.lammps" "$(peak_kb "$dir/time-liggghts-$np.txt")" "$R" "$np" "$steps" "$cpu" "$round" "$core" >> "$out/results.jsonl" <<'PY'
 import json, re, statistics, sys
 log, peak, R, np_, steps = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
 rnd = int(sys.argv[7])
+core = int(sys.argv[8]) if np_ == 1 else None
 cpu = float(sys.argv[6])  # whole process, all ranks: setup + every timed run
 loops = [(float(m.group(1)), int(m.group(3)), int(m.group(4))) for m in
          re.finditer(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", open(log).read())]
@@ -81,7 +100,7 @@ rates = [l[1] * l[2] / l[0] for l in timed]
 text = open(log).read()
 builds = [int(b) for b in re.findall(r"Neighbor list builds = (\d+)", text)]
 skin = float(re.search(r"^neighbor ([0-9.eE+-]+) bin", open(log.rsplit("/", 1)[0] + "/in.shear").read(), re.M).group(1))
-print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R, "round": rnd,
+print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": np_, "size_ratio": R, "round": rnd, "pinned_to_core": core,
                   "particles": timed[0][2], "steps": steps, "repeats": len(timed),
                   "particle_steps_per_second": statistics.median(rates), "rates": rates,
                   "wall_seconds_median": statistics.median([l[0] for l in timed]),
