@@ -164,6 +164,9 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   constexpr std::uint32_t kFinishBatch = 128;
   std::uint32_t done = from;
   const auto finish_below = [&](std::uint32_t upto, bool last) {
+    // Batches end on multiples of 8 (but the last): the finish's vector
+    // loop then runs without a scalar remainder.
+    if (!last) upto &= ~7u;
     if (finish && upto > done && (last || upto - done >= kFinishBatch)) {
       (*finish)(done, upto);
       done = upto;

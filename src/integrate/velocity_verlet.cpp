@@ -28,13 +28,15 @@ State state(Particles& p) {
 }
 
 // One particle: `kicks` half kicks (1 or 2) of its free DOFs with the same
-// force, then (if drift) x += dt v and F = T = 0; nothing if `on` is false.
-// Selects instead of branches, every store unconditional, so that the loops
-// over it vectorise. Every path of the step goes through this one function:
-// the fused and separate passes round alike.
-template <int kicks, bool drift>
-inline void advance_one(const State& s, std::size_t i, double half, double dt, bool on = true) {
-  const unsigned d = s.dof[i];
+// force, then (if drift) x += dt v and F = T = 0. Selects instead of
+// branches, so that the loops over it vectorise. Every path of the step
+// goes through this one function: the fused and separate passes round
+// alike. With free = true the caller vouches that all six DOFs are free:
+// the selects go, and with them most of the registers the vectorised loop
+// spilled (the same expressions: the same rounding).
+template <int kicks, bool drift, bool free = false>
+inline void advance_one(const State& s, std::size_t i, double half, double dt) {
+  const unsigned d = free ? unsigned{kDofAll} : s.dof[i];
   const double a = half / s.mass[i];
   const double b = half / s.inertia[i];
   double ux = s.vx[i], uy = s.vy[i], uz = s.vz[i];
@@ -47,15 +49,21 @@ inline void advance_one(const State& s, std::size_t i, double half, double dt, b
     oy = (d & kDofRy) ? oy + b * s.ty[i] : oy;
     oz = (d & kDofRz) ? oz + b * s.tz[i] : oz;
   }
-  s.vx[i] = on ? ux : s.vx[i]; s.vy[i] = on ? uy : s.vy[i]; s.vz[i] = on ? uz : s.vz[i];
-  s.wx[i] = on ? ox : s.wx[i]; s.wy[i] = on ? oy : s.wy[i]; s.wz[i] = on ? oz : s.wz[i];
+  s.vx[i] = ux; s.vy[i] = uy; s.vz[i] = uz;
+  s.wx[i] = ox; s.wy[i] = oy; s.wz[i] = oz;
   if (drift) {
-    s.x[i] = on ? s.x[i] + dt * ux : s.x[i];
-    s.y[i] = on ? s.y[i] + dt * uy : s.y[i];
-    s.z[i] = on ? s.z[i] + dt * uz : s.z[i];
-    s.fx[i] = on ? 0.0 : s.fx[i]; s.fy[i] = on ? 0.0 : s.fy[i]; s.fz[i] = on ? 0.0 : s.fz[i];
-    s.tx[i] = on ? 0.0 : s.tx[i]; s.ty[i] = on ? 0.0 : s.ty[i]; s.tz[i] = on ? 0.0 : s.tz[i];
+    s.x[i] += dt * ux; s.y[i] += dt * uy; s.z[i] += dt * uz;
+    s.fx[i] = 0.0; s.fy[i] = 0.0; s.fz[i] = 0.0;
+    s.tx[i] = 0.0; s.ty[i] = 0.0; s.tz[i] = 0.0;
   }
+}
+
+// True if the eight DOF bytes at d are all kDofAll.
+inline bool all_free8(const std::uint8_t* d) {
+  constexpr std::uint64_t kAllFree = 0x0101010101010101ull * kDofAll;
+  std::uint64_t word;
+  std::memcpy(&word, d, sizeof word);
+  return word == kAllFree;
 }
 
 template <int kicks, bool drift>
@@ -77,9 +85,20 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   const double half = 0.5 * dt;
   // The final kick of this step and the first of the next use the same
   // force: two kicks, then the drift; the particles with a prescribed DOF
-  // are left for finish_prescribed.
+  // are left for finish_prescribed. The range goes in runs of free
+  // particles, each a plain vector loop: one loop over all with a select
+  // per particle became masked loads and stores, spills and branches, 9 %
+  // of a step at R = 1.
+  std::size_t i = lo;
+  while (i < hi) {
+    while (i < hi && s.dof[i] != kDofAll) ++i;
+    std::size_t j = i;
+    while (j + 8 <= hi && all_free8(s.dof + j)) j += 8;
+    while (j < hi && s.dof[j] == kDofAll) ++j;
 #pragma omp simd
-  for (std::size_t i = lo; i < hi; ++i) advance_one<2, true>(s, i, half, dt, s.dof[i] == kDofAll);
+    for (std::size_t k = i; k < j; ++k) advance_one<2, true, true>(s, k, half, dt);
+    i = j;
+  }
 }
 
 void finish_prescribed(Particles& p, double dt) {
@@ -89,13 +108,10 @@ void finish_prescribed(Particles& p, double dt) {
   // the DOF bytes are scanned eight at a time and runs of free ones
   // skipped. A test per particle, mispredicted where walls and bed
   // particles mix in a cell layer, was 2 % of a step at R = 1.
-  constexpr std::uint64_t kAllFree = 0x0101010101010101ull * kDofAll;
   const std::size_t n = p.size();
   std::size_t i = 0;
   for (; i + 8 <= n; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, s.dof + i, sizeof word);
-    if (word == kAllFree) continue;
+    if (all_free8(s.dof + i)) continue;
     for (std::size_t k = i; k < i + 8; ++k)
       if (s.dof[k] != kDofAll) advance_one<2, true>(s, k, half, dt);
   }
