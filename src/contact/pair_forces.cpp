@@ -186,26 +186,25 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
     else chunk_general(p, list, materials, dt, c0, m, state, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
-    std::uint32_t q = 0;
-    while (q < m) {
-      const std::uint32_t i = own[q];
-      double fx = sink.at(0, i), fy = sink.at(1, i), fz = sink.at(2, i);
-      double tx = sink.at(3, i), ty = sink.at(4, i), tz = sink.at(5, i);
-      for (; q < m && own[q] == i; ++q) {
-        const std::uint32_t j = par[q];  // j > i: never the particle held in registers
-        fx += chunk.fx[q]; fy += chunk.fy[q]; fz += chunk.fz[q];
-        tx += chunk.tix[q]; ty += chunk.tiy[q]; tz += chunk.tiz[q];
-        if (!kFar || j < hi) {
-          sink.at(0, j) -= chunk.fx[q]; sink.at(1, j) -= chunk.fy[q]; sink.at(2, j) -= chunk.fz[q];
-          sink.at(3, j) += chunk.tjx[q]; sink.at(4, j) += chunk.tjy[q]; sink.at(5, j) += chunk.tjz[q];
-        } else {
-          const std::uint32_t jj = j - hi;
-          far.at(0, jj) -= chunk.fx[q]; far.at(1, jj) -= chunk.fy[q]; far.at(2, jj) -= chunk.fz[q];
-          far.at(3, jj) += chunk.tjx[q]; far.at(4, jj) += chunk.tjy[q]; far.at(5, jj) += chunk.tjz[q];
-        }
+    // Both particles' sums are read, added to and stored back pair by pair
+    // (each particle's sum still in pair order). Holding the owner's sums
+    // in registers over its run of pairs cost a mispredicted loop exit per
+    // owner (runs are 2-3 pairs long): more than the stores it saved.
+    for (std::uint32_t q = 0; q < m; ++q) {
+      const std::uint32_t i = own[q], j = par[q];
+      const double fx = chunk.fx[q], fy = chunk.fy[q], fz = chunk.fz[q];
+      const double tix = chunk.tix[q], tiy = chunk.tiy[q], tiz = chunk.tiz[q];
+      const double tjx = chunk.tjx[q], tjy = chunk.tjy[q], tjz = chunk.tjz[q];
+      sink.at(0, i) += fx; sink.at(1, i) += fy; sink.at(2, i) += fz;
+      sink.at(3, i) += tix; sink.at(4, i) += tiy; sink.at(5, i) += tiz;
+      if (!kFar || j < hi) {
+        sink.at(0, j) -= fx; sink.at(1, j) -= fy; sink.at(2, j) -= fz;
+        sink.at(3, j) += tjx; sink.at(4, j) += tjy; sink.at(5, j) += tjz;
+      } else {
+        const std::uint32_t jj = j - hi;
+        far.at(0, jj) -= fx; far.at(1, jj) -= fy; far.at(2, jj) -= fz;
+        far.at(3, jj) += tjx; far.at(4, jj) += tjy; far.at(5, jj) += tjz;
       }
-      sink.at(0, i) = fx; sink.at(1, i) = fy; sink.at(2, i) = fz;
-      sink.at(3, i) = tx; sink.at(4, i) = ty; sink.at(5, i) = tz;
     }
     if (c0 + m < k1) finish_below(list.owner[c0 + m], false);
   }
