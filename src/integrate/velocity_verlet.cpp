@@ -31,12 +31,12 @@ State state(Particles& p) {
 // force, then (if drift) x += dt v and F = T = 0. Selects instead of
 // branches, so that the loops over it vectorise. Every path of the step
 // goes through this one function: the fused and separate passes round
-// alike. With free = true the caller vouches that all six DOFs are free:
+// alike. With fully_free the caller vouches that all six DOFs are free:
 // the selects go, and with them most of the registers the vectorised loop
 // spilled (the same expressions: the same rounding).
-template <int kicks, bool drift, bool free = false>
+template <int kicks, bool drift, bool fully_free = false>
 inline void advance_one(const State& s, std::size_t i, double half, double dt) {
-  const unsigned d = free ? unsigned{kDofAll} : s.dof[i];
+  const unsigned d = fully_free ? unsigned{kDofAll} : s.dof[i];
   const double a = half / s.mass[i];
   const double b = half / s.inertia[i];
   double ux = s.vx[i], uy = s.vy[i], uz = s.vz[i];
