@@ -205,8 +205,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
         contact::PairState s;
         for (std::size_t k = 0; k < nl.pair_count(); ++k) {
           contact::fill_pair_geometry(p, image, nl.owner[k], nl.partner[k], s);
-          const double rs = s.ri + s.rj;
-          touching += s.dx * s.dx + s.dy * s.dy + s.dz * s.dz < rs * rs;
+          touching += contact::in_contact(s);
         }
       }
       std::vector<double> sorted = rates;

@@ -34,13 +34,20 @@ struct PairForce {
   bool sliding = false;
 };
 
+// The spheres overlap: centre distance below the sum of the radii.
+inline bool in_contact(const PairState& s) {
+  const double rsq = s.dx * s.dx + s.dy * s.dy + s.dz * s.dz;
+  const double radsum = s.ri + s.rj;
+  return rsq < radsum * radsum;
+}
+
 // Returns false (and zeroes the history) when the spheres do not touch.
 // `shear` is the tangential displacement xi of this pair, seen from i.
 inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double dt,
                           double* shear, PairForce& out) {
   const double rsq = s.dx * s.dx + s.dy * s.dy + s.dz * s.dz;
   const double radsum = s.ri + s.rj;
-  if (rsq >= radsum * radsum) {
+  if (!in_contact(s)) {
     shear[0] = shear[1] = shear[2] = 0.0;  // history ends when the contact opens
     return false;
   }

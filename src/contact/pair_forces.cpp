@@ -331,8 +331,7 @@ void ReferenceForces::compute(Particles& p, const Box& box, const MaterialTable&
       if (p.tag[i] >= p.tag[j]) continue;  // each pair once, i = lower tag
       if (p.inv_mass_contact[i] == 0.0 && p.inv_mass_contact[j] == 0.0) continue;
       const PairState s = pair_state(p, box, i, j);
-      const double reach = s.ri + s.rj;
-      if (s.dx * s.dx + s.dy * s.dy + s.dz * s.dz >= reach * reach) continue;  // history stays 0
+      if (!in_contact(s)) continue;  // history stays 0
       const Key key{p.tag[i], p.tag[j]};
       auto it = std::lower_bound(history_.begin(), history_.end(), key,
                                  [](const auto& e, const Key& k) { return e.first < k; });
