@@ -241,6 +241,7 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
   std::size_t ntracked = 0;
   for (std::size_t i = 0; i < n; ++i) ntracked += is_tracked(p, i);
   max_pair_cutoff_ = (ntracked > 1 ? 2.0 * rmax_all : rmax_all + rmax_bulk) + skin;
+  bulk_pair_cutoff_ = bulk_cut;
   for (int a = 0; a < 2; ++a)
     if (box.periodic[a] && box.length(a) < 2.0 * (rmax_all + rmax_bulk + skin))
       throw std::invalid_argument(
@@ -419,6 +420,10 @@ bool VerletList::build(Particles& p, const Box& box, double time) {
     z1_ = z0_;
   }
   tags_ = p.tag;
+  intruders_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_tracked(p, i)) intruders_.push_back(static_cast<std::uint32_t>(i));
+  select_outer_max_ = 0.0;
   build_time_ = select_time_ = time;
   ++builds_;
   ++selections_;
@@ -500,9 +505,15 @@ void VerletList::select_contacts(const Particles& p, const Box& box, bool take_a
 bool VerletList::refresh(Particles& p, const Box& box, double time) {
   // The candidates still hold every pair that could be within contact_skin
   // now (closed by less than skin - contact_skin since the cell search)?
-  if (!two_level() || x0_.size() != p.size() || tags_ != p.tag ||
-      displaced(p, x0_, y0_, z0_, time - build_time_, settings_.skin - settings_.contact_skin))
+  if (!two_level() || x0_.size() != p.size() || tags_ != p.tag) return build(p, box, time);
+  const double since_build = time - build_time_;
+  const Top2 all = displacements(p, x0_, y0_, z0_, since_build, false);
+  if (closes(all, since_build, max_pair_cutoff_, settings_.skin - settings_.contact_skin))
     return build(p, box, time);
+  // Anchor of needs_rebuild's bound on the intruders' pairs: no bulk
+  // particle has moved further than this between the cell search and now.
+  select_outer_max_ =
+      intruders_.empty() ? 0.0 : displacements(p, x0_, y0_, z0_, since_build, true).a1;
   // Then only the contact list is selected again. The history of a kept
   // pair is found through its candidate index: slot_[k] is 1 + its place in
   // the old list, 0 if it was not listed (a pair not listed is not
@@ -530,19 +541,55 @@ bool VerletList::refresh(Particles& p, const Box& box, double time) {
 
 bool VerletList::needs_rebuild(const Particles& p, double time) const {
   if (x0_.size() != p.size()) return true;
-  if (two_level()) return displaced(p, x1_, y1_, z1_, time - select_time_, settings_.contact_skin);
-  return displaced(p, x0_, y0_, z0_, time - build_time_, settings_.skin);
+  if (!two_level()) {
+    const double since_build = time - build_time_;
+    return closes(displacements(p, x0_, y0_, z0_, since_build, false), since_build,
+                  max_pair_cutoff_, settings_.skin);
+  }
+  // The contact list holds bulk pairs only: its criterion leaves the
+  // intruders out. An intruder's motion relative to the streaming flow (the
+  // slip u_s) is often the largest of all, and would otherwise set how
+  // often the list is selected.
+  const double since_select = time - select_time_;
+  const Top2 bulk = displacements(p, x1_, y1_, z1_, since_select, true);
+  if (closes(bulk, since_select, bulk_pair_cutoff_, settings_.contact_skin)) return true;
+  if (intruders_.empty()) return false;
+  // The intruders' pairs come from the cell search (full skin). Since then
+  // no bulk particle has moved further than select_outer_max_ (to the last
+  // selection; a little more relative to the streaming flow it has since
+  // crossed) plus bulk.a1 (since the selection): a bound on their pairs
+  // without another pass. The intruders' own displacements are exact.
+  const double since_build = time - build_time_;
+  const double g = settings_.affine_shear_rate, u0 = settings_.affine_offset_velocity;
+  double i1 = 0.0, i2 = 0.0;  // the two largest intruder displacements since then
+  for (const std::uint32_t t : intruders_) {
+    const double dx = p.x[t] - x0_[t] - (g * z0_[t] + u0) * since_build;
+    const double dy = p.y[t] - y0_[t], dz = p.z[t] - z0_[t];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (d > i1) { i2 = i1; i1 = d; }
+    else i2 = std::max(i2, d);
+  }
+  const double bulk_max =
+      select_outer_max_ * (1.0 + std::abs(g) * since_select) + bulk.a1;
+  const double partner = std::max(bulk_max, i2);
+  return closes({i1, partner}, since_build, max_pair_cutoff_, settings_.skin);
 }
 
-bool VerletList::displaced(const Particles& p, const std::vector<double>& x0v,
-                           const std::vector<double>& y0v, const std::vector<double>& z0v,
-                           double dt, double margin) const {
+bool VerletList::closes(Top2 m, double dt, double cutoff, double margin) const {
+  // Any pair's relative displacement is at most M = a1 + a2; the streaming
+  // velocity difference across a pair that can reach contact adds
+  // g*dt*(r_cut + M).
+  const double M = m.a1 + m.a2;
+  return M + std::abs(settings_.affine_shear_rate) * dt * (cutoff + M) >= margin;
+}
+
+VerletList::Top2 VerletList::displacements(const Particles& p, const std::vector<double>& x0v,
+                                           const std::vector<double>& y0v,
+                                           const std::vector<double>& z0v, double dt,
+                                           bool bulk_only) const {
   const std::size_t n = p.size();
   const double g = settings_.affine_shear_rate;
   const double u0 = settings_.affine_offset_velocity;
-  // The two largest displacements relative to the streaming flow bound the
-  // relative displacement of any pair (M1 + M2); the streaming velocity
-  // difference across a pair that can reach contact adds g*dt*(r_cut + M1 + M2).
   double m1 = 0.0, m2 = 0.0;  // squared
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
   const double* x0 = x0v.data(); const double* y0 = y0v.data(); const double* z0 = z0v.data();
@@ -553,6 +600,10 @@ bool VerletList::displaced(const Particles& p, const std::vector<double>& x0v,
     const double dz = z[k] - z0[k];
     return dx * dx + dy * dy + dz * dz;
   };
+  // bulk_only: the stretches between the intruders (a test per particle
+  // cost the vectorised loop 80 %).
+  static const std::vector<std::uint32_t> kNone;
+  const std::vector<std::uint32_t>& skip = bulk_only ? intruders_ : kNone;
 #pragma omp parallel num_threads(threads_for(n))
   {
     // The top two, kept per vector lane without branches (a2 = max(a2,
@@ -566,19 +617,27 @@ bool VerletList::displaced(const Particles& p, const std::vector<double>& x0v,
     };
     const int T = omp_get_num_threads(), t = omp_get_thread_num();
     const std::size_t lo = n * t / T, hi = n * (t + 1) / T;
-    std::size_t i = lo;
-    for (; i + kLanes <= hi; i += kLanes)
+    const auto stretch = [&](std::size_t a, std::size_t b) {
+      std::size_t i = a;
+      for (; i + kLanes <= b; i += kLanes)
 #pragma omp simd
-      for (int l = 0; l < kLanes; ++l) fold(l, disp2(i + l));
-    for (; i < hi; ++i) fold(0, disp2(i));
+        for (int l = 0; l < kLanes; ++l) fold(l, disp2(i + l));
+      for (; i < b; ++i) fold(0, disp2(i));
+    };
+    std::size_t from = lo;
+    for (const std::uint32_t k : skip)  // ascending
+      if (k >= from && k < hi) {
+        stretch(from, k);
+        from = k + 1;
+      }
+    stretch(from, hi);
 #pragma omp critical
     for (int l = 0; l < kLanes; ++l) {
       if (a1[l] > m1) { m2 = std::max(m1, a2[l]); m1 = a1[l]; }
       else m2 = std::max(m2, a1[l]);
     }
   }
-  const double M = std::sqrt(m1) + std::sqrt(m2);
-  return M + std::abs(g) * dt * (max_pair_cutoff_ + M) >= margin;
+  return {std::sqrt(m1), std::sqrt(m2)};
 }
 
 }  // namespace granlift::neighbor

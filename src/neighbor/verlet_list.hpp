@@ -109,10 +109,18 @@ class VerletList {
   // candidate k.
   template <class Carry>
   void select_contacts(const Particles& p, const Box& box, bool take_all, const Carry& carry);
-  // The displacement criterion against reference positions r0 taken `dt`
-  // seconds ago: could some pair have closed by `margin`?
-  bool displaced(const Particles& p, const std::vector<double>& x0, const std::vector<double>& y0,
-                 const std::vector<double>& z0, double dt, double margin) const;
+  // The two largest displacements (m) relative to the streaming flow since
+  // reference positions r0 taken `dt` seconds ago (bulk_only: intruders
+  // left out).
+  struct Top2 {
+    double a1, a2;
+  };
+  Top2 displacements(const Particles& p, const std::vector<double>& x0,
+                     const std::vector<double>& y0, const std::vector<double>& z0, double dt,
+                     bool bulk_only) const;
+  // The displacement criterion: could some pair of separation up to
+  // `cutoff` have closed by `margin` in `dt`, given the top two?
+  bool closes(Top2 m, double dt, double cutoff, double margin) const;
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).
@@ -126,7 +134,10 @@ class VerletList {
   std::size_t selections_ = 0;
   std::vector<std::uint32_t> tags_;  // p.tag at the last build: history is carried by index if unchanged
   double build_time_ = 0.0;
-  double max_pair_cutoff_ = 0.0;
+  double max_pair_cutoff_ = 0.0;   // m: largest listed pair separation (intruders included)
+  double bulk_pair_cutoff_ = 0.0;  // m: the same for bulk pairs
+  std::vector<std::uint32_t> intruders_;  // their indices at the last build
+  double select_outer_max_ = 0.0;  // m: largest bulk displacement, build to last selection
   std::size_t builds_ = 0;
 };
 

@@ -307,3 +307,43 @@ TEST(VerletList, TwoLevelListCatchesAHeadOnApproach) {
     }
   }
 }
+
+TEST(VerletList, IntruderSlipDoesNotSetTheSelectionRateButItsPairsStayListed) {
+  // A bed at rest in the streaming frame (u = g z + u0) and an intruder at
+  // rest in the lab, slipping through it at |u0|: the contact list of bulk
+  // pairs does not need selecting for the intruder's sake, but its own
+  // pairs (from the cell search) must hold every pair it touches at every
+  // step, which takes cell searches as it moves about a skin.
+  Box box;
+  const ::Setup s{0.042, 0.036, 0.07, 2500};
+  Particles p = random_particles(s, box, 5);
+  const double g = 5.0, u0 = -0.5;  // 1/s, m/s
+  const std::size_t t0 = p.find_tag(0);
+  ASSERT_EQ(p.kind[t0], static_cast<std::uint8_t>(Kind::Intruder));
+  p.z[t0] = 0.035;  // mid-height, away from the bounded faces
+  neighbor::VerletList list(
+      {.skin = 1e-3, .affine_shear_rate = g, .affine_offset_velocity = u0, .contact_skin = 2e-4});
+  list.build(p, box, 0.0);
+  const double dt = 1e-5;
+  const int steps = 600;  // the intruder slips 3 mm, three skins
+  for (int step = 1; step <= steps; ++step) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] != static_cast<std::uint8_t>(Kind::Intruder)) p.x[i] += (g * p.z[i] + u0) * dt;
+    const double t = step * dt;
+    if (list.needs_rebuild(p, t)) list.refresh(p, box, t);
+    const PairSet touching = brute_force(p, box, 0.0, true);
+    const PairSet listed = tracked_pairs(p, list);
+    for (const auto& pair : touching)
+      ASSERT_TRUE(listed.count(pair)) << "intruder pair not listed at step " << step;
+    if (step % 50) continue;
+    PairSet bulk;
+    ASSERT_NO_FATAL_FAILURE(listed_pairs(p, list, bulk));
+    for (const auto& pair : brute_force(p, box, 0.0, false))
+      ASSERT_TRUE(bulk.count(pair)) << "touching pair not listed at step " << step;
+  }
+  EXPECT_GE(list.builds(), 3u) << "the intruder's slip needs cell searches";
+  // Moving 5 um per step against a contact skin of 200 um, the intruder
+  // would force a selection every 40 steps if the contact list counted it;
+  // with a still bed only the cell searches select it.
+  EXPECT_LE(list.selections(), list.builds() + 2);
+}
