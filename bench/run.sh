@@ -3,6 +3,7 @@
 #
 #   bash bench/run.sh [--cases "1 3"] [--steps 2000] [--warmup 2000] [--repeats 3]
 #                     [--from R=RUNDIR ...] [--liggghts-skin METRES] [--rounds K] [--core N]
+#                     [--no-machine-check]
 #
 # For each case (size ratio R of examples/paper-base.toml): granlift builds the
 # cell, runs `--warmup` pressure-controlled steps, freezes the walls, writes
@@ -22,9 +23,14 @@
 # and reports each round's ratios and their median: on a shared machine
 # whose speed drifts by 10-20 % over minutes, a ratio of two runs taken back
 # to back is the robust figure, not either rate alone.
+# Each round ends with a machine check (unless --no-machine-check): granlift
+# on 1 thread alone on the other core, then two 1-thread processes at once,
+# one per core. Their summed rate over the 1-thread rate on `--core` is
+# what a second core can add to independent work at that moment: the
+# ceiling for any 2-worker scaling (a slower or busy second core lowers it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=(); rounds=1
+cases="1 3"; steps=2000; warmup=2000; repeats=3; lskin=(); rounds=1; machine_check=1
 core=$(taskset -pc $$ | sed 's/.*: *//; s/.*[,-]//')  # the last core this shell may use
 declare -A from=()
 while [ $# -gt 0 ]; do
@@ -35,16 +41,25 @@ while [ $# -gt 0 ]; do
     --repeats) repeats="$2"; shift 2;;
     --rounds) rounds="$2"; shift 2;;
     --core) core="$2"; shift 2;;
+    --no-machine-check) machine_check=0; shift;;
     --liggghts-skin) lskin=(--liggghts-skin "$2"); shift 2;;
     --from) [[ "$2" == *=* ]] || { echo "bench/run.sh: --from wants R=RUNDIR, got '$2'" >&2; exit 2; }
             from["${2%%=*}"]="${2#*=}"; shift 2;;
-    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin, --rounds, --core)" >&2; exit 2;;
+    *) echo "bench/run.sh: unknown option $1 (allowed: --cases, --steps, --warmup, --repeats, --from, --liggghts-skin, --rounds, --core, --no-machine-check)" >&2; exit 2;;
   esac
 done
 command -v liggghts >/dev/null || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo;
   $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq liggghts time; }
 [ -x /usr/bin/time ] || { SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo; DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq time; }
 [ -x build/granlift ] || bash scripts/setup.sh
+# The other core of the machine check: the first allowed one that is not $core.
+other=$(taskset -pc $$ | sed 's/.*: *//' | python3 -c "
+import sys
+cores = []
+for part in sys.stdin.read().strip().split(','):
+    a, _, b = part.partition('-')
+    cores += range(int(a), int(b or a) + 1)
+print(next((c for c in cores if c != $core), ''))")
 out=bench/out; mkdir -p "$out"; : > "$out/results.jsonl"
 # libgomp's default wait policy (spin, then sleep), as a user gets it; on a
 # machine shared with other jobs export OMP_WAIT_POLICY=passive first.
@@ -110,11 +125,33 @@ print(json.dumps({"code": "liggghts", "version": "3.8.0 (Debian)", "mpi_ranks": 
                   "particle_steps_per_cpu_second": timed[0][2] * steps * len(timed) / cpu}))
 PY
   done
+  if [ "$machine_check" -eq 1 ] && [ -n "$other" ]; then
+    g1=(./build/granlift bench "${start[@]}" --steps "$steps" --repeats "$repeats" --threads 1)
+    OMP_NUM_THREADS=1 taskset -c "$other" "${g1[@]}" > "$dir/machine-alone-$other.jsonl"
+    OMP_NUM_THREADS=1 taskset -c "$other" "${g1[@]}" > "$dir/machine-pair-$other.jsonl" &
+    pair=$!
+    OMP_NUM_THREADS=1 taskset -c "$core" "${g1[@]}" > "$dir/machine-pair-$core.jsonl"
+    wait "$pair"
+    python3 - "$dir" "$core" "$other" "$R" "$round" >> "$out/results.jsonl" <<'PY'
+import json, sys
+d, core, other, R, rnd = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5])
+rate = lambda f: json.loads(open(f).read().splitlines()[-1])["particle_steps_per_second"]
+alone = {core: rate(f"{d}/granlift-1.jsonl"), other: rate(f"{d}/machine-alone-{other}.jsonl")}
+pair = {c: rate(f"{d}/machine-pair-{c}.jsonl") for c in (core, other)}
+print(json.dumps({"code": "machine", "what": "granlift 1-thread processes: alone on each core, then two at once (one per core)",
+                  "size_ratio": R, "round": rnd, "core": core, "other_core": other,
+                  "alone_particle_steps_per_second": {str(c): v for c, v in alone.items()},
+                  "together_particle_steps_per_second": {str(c): v for c, v in pair.items()},
+                  "together_over_alone_on_core": sum(pair.values()) / alone[core]}))
+PY
+  fi
  done
 done
 python3 - "$out/results.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
+machine = [r for r in rows if r["code"] == "machine"]
+rows = [r for r in rows if r["code"] != "machine"]
 print(f"{'code':9s} {'R':>3s} {'round':>5s} {'workers':>7s} {'particles':>9s} {'steps':>6s} {'wall s':>8s} {'p-steps/s':>10s} {'p-steps/cpu-s':>13s} {'MB':>7s} {'B/particle':>10s}")
 for r in rows:
     w = r.get("threads", r.get("mpi_ranks"))
@@ -139,6 +176,13 @@ for R in sorted({r["size_ratio"] for r in rows}):
             s21 = g2['particle_steps_per_second'] / g1['particle_steps_per_second']
             med.setdefault(("scale", 2), []).append(s21)
             print(f"{tag}: granlift 2-thread / 1-thread = {s21:.2f}")
+        for m in machine:
+            if m["size_ratio"] == R and m["round"] == k:
+                a, t = m["alone_particle_steps_per_second"], m["together_particle_steps_per_second"]
+                c, o = str(m["core"]), str(m["other_core"])
+                print(f"{tag}: machine check: granlift 1 thread alone {a[c]:.3g} on core {c}, {a[o]:.3g} on core {o}; "
+                      f"two at once {t[c]:.3g} + {t[o]:.3g} = {m['together_over_alone_on_core']:.2f}x the first "
+                      f"(the ceiling of 2 / 1 workers now)")
     if len(rounds) > 1:
         for (kind, w), v in sorted(med.items()):
             what = f"granlift / LIGGGHTS, {w} core(s)" if kind == "wall" else "granlift 2-thread / 1-thread"
