@@ -215,7 +215,8 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
 
 void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& list,
                             const MaterialTable& materials, double dt,
-                            std::vector<IntruderContact>* contacts, const RangeFn* finish) {
+                            std::vector<IntruderContact>* contacts, const RangeFn* finish,
+                            const std::function<void()>* tail, const RangeFn* tail_range) {
   const std::size_t n = p.size();
   const int nthreads = threads_for(n);
 
@@ -246,6 +247,8 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     ChunkForces chunk;
     bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], state, chunk, own,
                       static_cast<std::uint32_t>(n), Sink<6>{}, 0, finish);
+    if (tail) (*tail)();
+    if (tail_range) (*tail_range)(0, static_cast<std::uint32_t>(n));
     return;
   }
   // Block q holds particles [lo, hi) and its pairs add to them directly.
@@ -317,6 +320,14 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
         }
       }
       if (finish && reach_[q] > lo) (*finish)(lo, reach_[q]);
+    }
+    if (tail || tail_range) {
+#pragma omp barrier
+#pragma omp single
+      if (tail) (*tail)();
+      // (the end of `single` is a barrier)
+      if (tail_range)
+        for (int q = omp_get_thread_num(); q < blocks; q += T) (*tail_range)(split_[q], split_[q + 1]);
     }
   }
 }

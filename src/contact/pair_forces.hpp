@@ -71,11 +71,16 @@ class ContactForces {
   // appended to `contacts` if it is not null. If `finish` is given, every
   // particle is handed to it once its sums are complete, while the sweep
   // goes on: it may change that particle's state (kick, drift) but no
-  // other's.
+  // other's. If `tail` is given, once every sum is complete it is called
+  // once (on one thread) and then `tail_range` with each thread's own
+  // particle ranges: the end of a step (post_force, then the prescribed
+  // bodies' finish) without another parallel region, each particle on the
+  // thread whose caches hold it.
   void compute(Particles& p, const Box& box, neighbor::VerletList& list,
                const MaterialTable& materials, double dt,
                std::vector<IntruderContact>* contacts = nullptr,
-               const RangeFn* finish = nullptr);
+               const RangeFn* finish = nullptr, const std::function<void()>* tail = nullptr,
+               const RangeFn* tail_range = nullptr);
 
  private:
   // Per thread block (block q runs on thread q mod T):

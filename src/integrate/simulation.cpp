@@ -59,13 +59,26 @@ void Simulation::step(bool sync) {
     if (local_force) local_force(*this, lo, hi);
     if (!sync) finish_free(particles, dt, lo, hi);
   };
+  // A fused step ends inside the sweep's parallel region: post_force on one
+  // thread, then each thread finishes the prescribed bodies of its own
+  // blocks (run after the sweep on one thread, the top wall's cache lines
+  // crossed to the other core and back every step: 2.8 against 12.1 us per
+  // step at R = 1 on 1 and 2 threads).
+  const std::function<void()> tail = [this] {
+    if (post_force) post_force(*this);
+  };
+  const contact::RangeFn tail_range = [this](std::uint32_t lo, std::uint32_t hi) {
+    finish_prescribed(particles, dt, lo, hi);
+  };
   contact_forces.compute(particles, box, neighbors, materials, dt,
                          record_intruder_contacts ? &intruder_contacts : nullptr,
-                         (local_force || !sync) ? &finish : nullptr);
+                         (local_force || !sync) ? &finish : nullptr, sync ? nullptr : &tail,
+                         sync ? nullptr : &tail_range);
   lap(phase_times.forces);
-  if (post_force) post_force(*this);
-  if (sync) final_integrate(particles, dt);
-  else finish_prescribed(particles, dt);
+  if (sync) {
+    if (post_force) post_force(*this);
+    final_integrate(particles, dt);
+  }
   lap(phase_times.finish);
   phase_times.steps += time_phases;
   advanced_ = !sync;

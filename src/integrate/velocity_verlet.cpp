@@ -101,15 +101,17 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   }
 }
 
-void finish_prescribed(Particles& p, double dt) {
+void finish_prescribed(Particles& p, double dt) { finish_prescribed(p, dt, 0, p.size()); }
+
+void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   const State s = state(p);
   const double half = 0.5 * dt;
   // The prescribed particles are few (walls, intruders) and come in runs:
   // the DOF bytes are scanned eight at a time and runs of free ones
   // skipped. A test per particle, mispredicted where walls and bed
   // particles mix in a cell layer, was 2 % of a step at R = 1.
-  const std::size_t n = p.size();
-  std::size_t i = 0;
+  const std::size_t n = hi;
+  std::size_t i = lo;
   for (; i + 8 <= n; i += 8) {
     if (all_free8(s.dof + i)) continue;
     for (std::size_t k = i; k < i + 8; ++k)

@@ -30,5 +30,8 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi);
 // The same for every particle with a prescribed DOF (walls, intruders),
 // after the step's external forces are in.
 void finish_prescribed(Particles& p, double dt);
+// The same for the particles of [lo, hi) only (ranges of different threads
+// concurrently).
+void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi);
 
 }  // namespace granlift::integrate
