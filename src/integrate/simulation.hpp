@@ -34,7 +34,9 @@ class Simulation {
   // Called after contact and local forces each step, before the second half
   // kick; may add forces/torques and constrain velocities of particles with
   // a prescribed DOF (walls, intruders). After a step(false) sweep the fully
-  // free particles have already moved on: post_force must not use them.
+  // free particles have already moved on: post_force must not use them. In
+  // a fused step it runs inside the force sweep's parallel region, on one
+  // thread: it must not throw, nor start parallel work of its own.
   std::function<void(Simulation&)> post_force;
   // Called after a rebuild that permuted particles (indices changed).
   std::function<void(Simulation&)> on_reorder;
@@ -78,7 +80,8 @@ class Simulation {
     double rebuild_check = 0;  // the neighbour-list displacement criterion
     double build = 0;          // neighbour-list builds (with re-sorting)
     double forces = 0;         // contact sweep, incl. local forces and the fused kicks/drift
-    double finish = 0;         // post_force and the final kick of what the sweep left
+                               // (fused steps: post_force and the prescribed finish too)
+    double finish = 0;         // post_force and the final kick (synchronised steps)
     std::uint64_t steps = 0;
   };
   bool time_phases = false;

@@ -110,14 +110,13 @@ void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi) 
   // the DOF bytes are scanned eight at a time and runs of free ones
   // skipped. A test per particle, mispredicted where walls and bed
   // particles mix in a cell layer, was 2 % of a step at R = 1.
-  const std::size_t n = hi;
   std::size_t i = lo;
-  for (; i + 8 <= n; i += 8) {
+  for (; i + 8 <= hi; i += 8) {
     if (all_free8(s.dof + i)) continue;
     for (std::size_t k = i; k < i + 8; ++k)
       if (s.dof[k] != kDofAll) advance_one<2, true>(s, k, half, dt);
   }
-  for (; i < n; ++i)
+  for (; i < hi; ++i)
     if (s.dof[i] != kDofAll) advance_one<2, true>(s, i, half, dt);
 }
 
