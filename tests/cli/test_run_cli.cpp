@@ -205,7 +205,11 @@ TEST(BenchCli, OneWarmUpThenOneJsonLinePerThreadCountAndTheLiggghtsState) {
   std::ofstream(d / "case.toml") << kTinyCase;
   const auto r = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
                                        (d / "case.toml").string() +
-                                       " --warmup 30 --steps 10 --repeats 1 --threads 1,2"
+                                       // 200 steps: over 10, one stall of the
+                                       // machine between phases (150 us seen on a
+                                       // loaded 2-core VM) left the phases 22 % of
+                                       // the step and failed the check below.
+                                       " --warmup 30 --steps 200 --repeats 1 --threads 1,2"
                                        " --liggghts-dir " + (d / "lig").string());
   ASSERT_EQ(r.rc, 0) << r.out;
   std::istringstream lines(r.out);
