@@ -101,8 +101,6 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   }
 }
 
-void finish_prescribed(Particles& p, double dt) { finish_prescribed(p, dt, 0, p.size()); }
-
 void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   const State s = state(p);
   const double half = 0.5 * dt;

@@ -27,11 +27,9 @@ void final_integrate(Particles& p, double dt);
 // left untouched (they are finished by finish_prescribed). Serial: called
 // by the thread that owns the range.
 void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi);
-// The same for every particle with a prescribed DOF (walls, intruders),
-// after the step's external forces are in.
-void finish_prescribed(Particles& p, double dt);
-// The same for the particles of [lo, hi) only (ranges of different threads
-// concurrently).
+// The same for the particles of [lo, hi) with a prescribed DOF (walls,
+// intruders), after the step's external forces are in (ranges of
+// different threads concurrently).
 void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi);
 
 }  // namespace granlift::integrate

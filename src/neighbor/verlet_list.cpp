@@ -155,6 +155,16 @@ struct OldLists {
   }
 };
 
+// Squared displacement from (x0, y0, z0), taken dt seconds ago, relative to
+// the streaming flow u = g z + u0 (at the reference height): the one
+// formula of the rebuild criterion.
+inline double streaming_displacement2(double x, double y, double z, double x0, double y0,
+                                      double z0, double g, double u0, double dt) {
+  const double dx = x - x0 - (g * z0 + u0) * dt;
+  const double dy = y - y0, dz = z - z0;
+  return dx * dx + dy * dy + dz * dz;
+}
+
 // True unless order[k] == k for all k.
 bool permuted_order(const std::vector<std::uint32_t>& order) {
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -563,9 +573,8 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
   const double g = settings_.affine_shear_rate, u0 = settings_.affine_offset_velocity;
   double i1 = 0.0, i2 = 0.0;  // the two largest intruder displacements since then
   for (const std::uint32_t t : intruders_) {
-    const double dx = p.x[t] - x0_[t] - (g * z0_[t] + u0) * since_build;
-    const double dy = p.y[t] - y0_[t], dz = p.z[t] - z0_[t];
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double d = std::sqrt(streaming_displacement2(p.x[t], p.y[t], p.z[t], x0_[t], y0_[t],
+                                                       z0_[t], g, u0, since_build));
     if (d > i1) { i2 = i1; i1 = d; }
     else i2 = std::max(i2, d);
   }
@@ -593,12 +602,8 @@ VerletList::Top2 VerletList::displacements(const Particles& p, const std::vector
   double m1 = 0.0, m2 = 0.0;  // squared
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
   const double* x0 = x0v.data(); const double* y0 = y0v.data(); const double* z0 = z0v.data();
-  // Squared displacement of particle k relative to the streaming flow.
   const auto disp2 = [=](std::size_t k) {
-    const double dx = x[k] - x0[k] - (g * z0[k] + u0) * dt;
-    const double dy = y[k] - y0[k];
-    const double dz = z[k] - z0[k];
-    return dx * dx + dy * dy + dz * dz;
+    return streaming_displacement2(x[k], y[k], z[k], x0[k], y0[k], z0[k], g, u0, dt);
   };
   // bulk_only: the stretches between the intruders (a test per particle
   // cost the vectorised loop 80 %).
