@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <atomic>
+
 #include "core/threads.hpp"
 
 #include <algorithm>
@@ -211,6 +213,28 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   finish_below(hi, true);
 }
 
+// How the pair work is cut into blocks for T > 1 threads: T large blocks
+// with kLargeShare of the pairs, which the threads take first, then
+// kSmallPerThread * T small ones with the rest, taken by whichever thread
+// is free. The two vCPUs of the bench machine differ by 15-20 % and the host
+// takes part of one at times; with one fixed block per thread the slower
+// core set every step's length. Blocks are cut by the list alone and each
+// block's sums are self-contained (own particles direct, later ones to its
+// buffer, buffers added in block order), so the result does not depend on
+// which thread sweeps which block: bitwise reproducible for a thread count.
+// More small blocks cost more: every block's first layer of particles is
+// finished only after the barrier (docs/performance.md, 2026-12-18 fourth
+// part: 3 per thread at 10 % was the best of those tried).
+constexpr double kLargeShare = 0.9;
+constexpr int kSmallPerThread = 3;
+
+// Fraction of the pairs before block q (of T large, then small blocks).
+double block_start(int q, int T) {
+  const int small = kSmallPerThread * T;
+  if (q <= T) return kLargeShare * q / T;
+  return kLargeShare + (1.0 - kLargeShare) * (q - T) / small;
+}
+
 }  // namespace
 
 void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& list,
@@ -256,20 +280,22 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   // later blocks: those go to the block's buffer over the band [hi, reach),
   // which the spatial sort keeps to about one layer of cells. The buffers
   // are then added in block order: bitwise reproducible for a thread count.
-  // Blocks of equal pair counts, not particle counts: the pair work is what
+  // Blocks are cut by pair counts, not particle counts: the pair work is what
   // is split (equal particle blocks left one thread 20 % more pairs at R = 1
   // and the other waiting). They depend on the list and the thread count
   // only: reproducible. Set before the parallel region (no extra barrier per
-  // step); block b goes to thread b mod T, so the result stands even if the
-  // runtime grants fewer threads.
-  const int blocks = nthreads;
+  // step). Threads claim blocks in order as they become free (block_start),
+  // so the result stands whoever sweeps which, and if the runtime grants
+  // fewer threads.
+  const int blocks = (1 + kSmallPerThread) * nthreads;
   if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
   band_.assign(blocks, 0);
   split_.assign(blocks + 1, 0);
   reach_.assign(blocks, 0);
+  swept_by_.assign(blocks, 0);
   const std::uint64_t npairs = list.first[n];
   for (int q = 1; q < blocks; ++q) {
-    const auto target = static_cast<std::uint32_t>(npairs * static_cast<std::uint64_t>(q) / blocks);
+    const auto target = static_cast<std::uint32_t>(npairs * block_start(q, nthreads));
     const auto at = std::lower_bound(list.first.begin(),
                                      list.first.begin() + static_cast<std::ptrdiff_t>(n), target);
     split_[q] = std::max(split_[q - 1], static_cast<std::uint32_t>(at - list.first.begin()));
@@ -283,12 +309,14 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     // once all blocks are done.
     reach_[q] = lo > 0 ? std::min(hi, std::max(lo, list.reach[lo - 1])) : lo;
   }
+  std::atomic<int> next_block{0};
 #pragma omp parallel num_threads(nthreads)
   {
-    const int T = omp_get_num_threads();
+    const int me = omp_get_thread_num();
     ChunkState state;
     ChunkForces chunk;
-    for (int q = omp_get_thread_num(); q < blocks; q += T) {
+    for (int q; (q = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+      swept_by_[q] = me;
       const std::uint32_t lo = split_[q], hi = split_[q + 1];
       const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
       auto& buf = buffers_[q];
@@ -306,7 +334,8 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     // for its particles, in block order, then the particles it deferred.
     // Bands end at or below reach_ of every later block (reach is a prefix
     // max), so a block's adds and finishes touch only its own particles.
-    for (int q = omp_get_thread_num(); q < blocks; q += T) {
+    for (int q = 0; q < blocks; ++q) {
+      if (swept_by_[q] != me) continue;
       const std::uint32_t lo = split_[q], hi = split_[q + 1];
       for (int e = 0; e < q; ++e) {
         const std::uint32_t from = split_[e + 1];
@@ -327,7 +356,8 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       if (tail) (*tail)();
       // (the end of `single` is a barrier)
       if (tail_range)
-        for (int q = omp_get_thread_num(); q < blocks; q += T) (*tail_range)(split_[q], split_[q + 1]);
+        for (int q = 0; q < blocks; ++q)
+          if (swept_by_[q] == me) (*tail_range)(split_[q], split_[q + 1]);
     }
   }
 }

@@ -1,9 +1,10 @@
 #pragma once
 // The fast contact-force driver: loops over the Verlet list, calls the
 // contact law for each pair, accumulates forces and torques. OpenMP threads
-// take contiguous blocks of particles; forces on particles beyond a
-// thread's block go to a private buffer that is added in a fixed order, so
-// a run is bitwise reproducible for a given thread count.
+// claim contiguous blocks of particles as they become free; forces on
+// particles beyond a block go to its private buffer, added in a fixed order,
+// so a run is bitwise reproducible for a given thread count whichever thread
+// sweeps which block.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -82,12 +83,17 @@ class ContactForces {
                const RangeFn* finish = nullptr, const std::function<void()>* tail = nullptr,
                const RangeFn* tail_range = nullptr);
 
+  // The thread that swept each block in the last multi-threaded compute
+  // (diagnostics and tests: the blocks are claimed as threads become free).
+  const std::vector<int>& swept_by() const { return swept_by_; }
+
  private:
   // Per thread block (block q runs on thread q mod T):
   std::vector<std::uint32_t> split_;           // block q owns particles [split_[q], split_[q+1])
   std::vector<std::uint32_t> reach_;           // it finishes [reach_[q], split_[q+1]) itself
   std::vector<std::size_t> band_;              // particles beyond its range that its pairs reach
   std::vector<std::vector<double>> buffers_;  // 6 per particle of its band (f, t)
+  std::vector<int> swept_by_;                  // the thread that claimed it
 };
 
 // The plain O(N^2) reference: every pair, by tag, with its own history map.

@@ -4,9 +4,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include "../common/random_packing.hpp"
 #include "contact/pair_forces.hpp"
@@ -97,6 +100,59 @@ TEST(FastPath, FourThreadsEqualReference) {
   EXPECT_GT(contacts, 1000u);
   EXPECT_LT(wf, 1e-12);
   EXPECT_LT(wt, 1e-12);
+}
+
+TEST(FastPath, SumsDoNotDependOnWhichThreadSweepsWhichBlock) {
+  // The threads claim the sweep's blocks as they become free. Stall one
+  // thread in its first block and the other must sweep the rest, and the
+  // forces, torques and histories must be bitwise those of any other
+  // assignment (the sums' order is fixed by the blocks alone).
+  omp_set_num_threads(2);
+  integrate::Simulation sim;
+  test_support::PackingOptions o;
+  o.two_materials = false;
+  test_support::make_packing(sim, o);
+  ASSERT_EQ(threads_for(sim.particles.size()), 2);
+  sim.dt = 2e-6;
+  sim.neighbors = neighbor::VerletList({.skin = 1e-4});
+  sim.run(20);  // some tangential history
+  struct Result {
+    Particles p;
+    std::vector<double> history;
+    std::vector<int> swept_by;
+  };
+  const auto sweep = [&](int stalled) {
+    Result r{sim.particles, {}, {}};
+    r.p.zero_forces();
+    neighbor::VerletList list = sim.neighbors;
+    contact::ContactForces cf;
+    std::atomic<bool> slept{false};
+    const contact::RangeFn finish = [&](std::uint32_t, std::uint32_t) {
+      if (omp_get_thread_num() == stalled && !slept.exchange(true))
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    };
+    cf.compute(r.p, sim.box, list, sim.materials, sim.dt, nullptr, &finish);
+    r.history = list.history;
+    r.swept_by = cf.swept_by();
+    return r;
+  };
+  const Result a = sweep(0), b = sweep(1), c = sweep(-1);
+  const auto swept = [](const Result& r, int t) {
+    return std::count(r.swept_by.begin(), r.swept_by.end(), t);
+  };
+  const auto blocks = static_cast<std::ptrdiff_t>(a.swept_by.size());
+  ASSERT_GE(blocks, 4);
+  EXPECT_EQ(swept(a, 1), blocks - 1) << "thread 0 stalled in its first block";
+  EXPECT_EQ(swept(b, 0), blocks - 1) << "thread 1 stalled in its first block";
+  for (const Result* r : {&b, &c}) {
+    for (auto f : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx,
+                   &Particles::ty, &Particles::tz})
+      EXPECT_EQ(0, std::memcmp((a.p.*f).data(), (r->p.*f).data(), a.p.size() * sizeof(double)));
+    ASSERT_EQ(a.history.size(), r->history.size());
+    EXPECT_EQ(0, std::memcmp(a.history.data(), r->history.data(), a.history.size() * sizeof(double)));
+  }
+  EXPECT_GT(max_abs(a.p.fx), 0.0);
+  omp_set_num_threads(1);
 }
 
 TEST(FastPath, EqualsReferenceUnderShearWithAffineRebuildCriterion) {
