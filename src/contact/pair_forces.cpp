@@ -213,26 +213,30 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
   finish_below(hi, true);
 }
 
-// How the pair work is cut into blocks for T > 1 threads: T large blocks
-// with kLargeShare of the pairs, which the threads take first, then
-// kSmallPerThread * T small ones with the rest, taken by whichever thread
-// is free. The two vCPUs of the bench machine differ by 15-20 % and the host
-// takes part of one at times; with one fixed block per thread the slower
-// core set every step's length. Blocks are cut by the list alone and each
-// block's sums are self-contained (own particles direct, later ones to its
-// buffer, buffers added in block order), so the result does not depend on
-// which thread sweeps which block: bitwise reproducible for a thread count.
-// More small blocks cost more: every block's first layer of particles is
-// finished only after the barrier (docs/performance.md, 2026-12-18 fourth
-// part: 3 per thread at 10 % was the best of those tried).
-constexpr double kLargeShare = 0.9;
+// How the pair work is cut into blocks for T > 1 threads. Each thread has
+// a region of 1/T of the pairs: one large block, then kSmallPerThread small
+// ones holding kSmallShare of it. A thread sweeps its own region forward,
+// then takes the small blocks still left in the others' from their ends
+// backward. The two vCPUs of the bench machine differ by up to 15-20 % and
+// the host takes part of one at times: with one fixed block per thread the
+// slower core set every step's length; with these, the faster core takes
+// over the slower one's last blocks. When the cores are equal each thread
+// sweeps just its own region, in order (claiming blocks in turn from one
+// queue instead mixed the last blocks' particles between the cores and lost
+// 10 % at R = 1: docs/performance.md, 2026-12-18 fourth part). Blocks are
+// cut by the list alone and each block's sums are self-contained (its own
+// particles direct, later ones to its buffer, buffers added in block
+// order), so the result does not depend on which thread sweeps which
+// block: bitwise reproducible for a thread count.
 constexpr int kSmallPerThread = 3;
+constexpr double kSmallShare = 0.2;
+constexpr int kBlocksPerThread = 1 + kSmallPerThread;
 
-// Fraction of the pairs before block q (of T large, then small blocks).
+// Fraction of the pairs before block q (region q / kBlocksPerThread).
 double block_start(int q, int T) {
-  const int small = kSmallPerThread * T;
-  if (q <= T) return kLargeShare * q / T;
-  return kLargeShare + (1.0 - kLargeShare) * (q - T) / small;
+  const int region = q / kBlocksPerThread, r = q % kBlocksPerThread;
+  const double in = r == 0 ? 0.0 : (1.0 - kSmallShare) + kSmallShare * (r - 1) / kSmallPerThread;
+  return (region + in) / T;
 }
 
 }  // namespace
@@ -284,15 +288,16 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   // is split (equal particle blocks left one thread 20 % more pairs at R = 1
   // and the other waiting). They depend on the list and the thread count
   // only: reproducible. Set before the parallel region (no extra barrier per
-  // step). Threads claim blocks in order as they become free (block_start),
-  // so the result stands whoever sweeps which, and if the runtime grants
-  // fewer threads.
-  const int blocks = (1 + kSmallPerThread) * nthreads;
+  // step). Threads take blocks as they become free (block_start), so the
+  // result stands whoever sweeps which, and if the runtime grants fewer
+  // threads (their regions are taken by the others).
+  const int blocks = kBlocksPerThread * nthreads;
   if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
   band_.assign(blocks, 0);
   split_.assign(blocks + 1, 0);
   reach_.assign(blocks, 0);
   swept_by_.assign(blocks, 0);
+  claimed_.assign(blocks, 0);
   const std::uint64_t npairs = list.first[n];
   for (int q = 1; q < blocks; ++q) {
     const auto target = static_cast<std::uint32_t>(npairs * block_start(q, nthreads));
@@ -309,13 +314,33 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     // once all blocks are done.
     reach_[q] = lo > 0 ? std::min(hi, std::max(lo, list.reach[lo - 1])) : lo;
   }
-  std::atomic<int> next_block{0};
 #pragma omp parallel num_threads(nthreads)
   {
     const int me = omp_get_thread_num();
     ChunkState state;
     ChunkForces chunk;
-    for (int q; (q = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+    const auto claim = [&](int q) {
+      std::atomic_ref<std::uint8_t> c(claimed_[q]);
+      return c.load(std::memory_order_relaxed) == 0 && c.exchange(1, std::memory_order_relaxed) == 0;
+    };
+    // Own region forward (a block taken from it means the rest was taken
+    // too: thieves go backward), then the other regions backward.
+    int mine = me * kBlocksPerThread;
+    const int mine_end = mine + kBlocksPerThread;
+    int region = 1, back = -1;
+    const auto next = [&]() -> int {
+      while (mine < mine_end)
+        if (claim(mine)) return mine++;
+        else mine = mine_end;
+      for (; region < nthreads; ++region, back = -1) {
+        const int t = (me + region) % nthreads;
+        if (back < 0) back = (t + 1) * kBlocksPerThread - 1;
+        while (back >= t * kBlocksPerThread)
+          if (claim(back--)) return back + 1;
+      }
+      return -1;
+    };
+    for (int q; (q = next()) >= 0;) {
       swept_by_[q] = me;
       const std::uint32_t lo = split_[q], hi = split_[q + 1];
       const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];

@@ -1,10 +1,11 @@
 #pragma once
 // The fast contact-force driver: loops over the Verlet list, calls the
 // contact law for each pair, accumulates forces and torques. OpenMP threads
-// claim contiguous blocks of particles as they become free; forces on
-// particles beyond a block go to its private buffer, added in a fixed order,
-// so a run is bitwise reproducible for a given thread count whichever thread
-// sweeps which block.
+// sweep contiguous blocks of particles, each its own region first, then
+// what is left of the others' (work stealing). Forces on particles beyond a
+// block go to its private buffer, added in a fixed order, so a run is
+// bitwise reproducible for a given thread count whichever thread sweeps
+// which block.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -94,6 +95,7 @@ class ContactForces {
   std::vector<std::size_t> band_;              // particles beyond its range that its pairs reach
   std::vector<std::vector<double>> buffers_;  // 6 per particle of its band (f, t)
   std::vector<int> swept_by_;                  // the thread that claimed it
+  std::vector<std::uint8_t> claimed_;          // taken this sweep (atomic_ref)
 };
 
 // The plain O(N^2) reference: every pair, by tag, with its own history map.

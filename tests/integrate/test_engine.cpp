@@ -103,8 +103,9 @@ TEST(FastPath, FourThreadsEqualReference) {
 }
 
 TEST(FastPath, SumsDoNotDependOnWhichThreadSweepsWhichBlock) {
-  // The threads claim the sweep's blocks as they become free. Stall one
-  // thread in its first block and the other must sweep the rest, and the
+  // Each thread sweeps its own region of the sweep's blocks, then takes
+  // what is left of the other's. Stall one thread in its first block and
+  // the other must sweep the rest, and the
   // forces, torques and histories must be bitwise those of any other
   // assignment (the sums' order is fixed by the blocks alone).
   omp_set_num_threads(2);
