@@ -517,13 +517,16 @@ bool VerletList::refresh(Particles& p, const Box& box, double time) {
   // now (closed by less than skin - contact_skin since the cell search)?
   if (!two_level() || x0_.size() != p.size() || tags_ != p.tag) return build(p, box, time);
   const double since_build = time - build_time_;
-  const Top2 all = displacements(p, x0_, y0_, z0_, since_build, false);
+  // One pass over the bulk; the intruders' displacements merged in give
+  // the top two of all exactly (a second pass over all cost 0.2 ms per
+  // selection at R = 3).
+  const Top2 bulk = displacements(p, x0_, y0_, z0_, since_build, true);
+  const Top2 all = merge(bulk, intruder_displacements(p, since_build));
   if (closes(all, since_build, max_pair_cutoff_, settings_.skin - settings_.contact_skin))
     return build(p, box, time);
   // Anchor of needs_rebuild's bound on the intruders' pairs: no bulk
   // particle has moved further than this between the cell search and now.
-  select_outer_max_ =
-      intruders_.empty() ? 0.0 : displacements(p, x0_, y0_, z0_, since_build, true).a1;
+  select_outer_max_ = intruders_.empty() ? 0.0 : bulk.a1;
   // Then only the contact list is selected again. The history of a kept
   // pair is found through its candidate index: slot_[k] is 1 + its place in
   // the old list, 0 if it was not listed (a pair not listed is not
@@ -570,18 +573,28 @@ bool VerletList::needs_rebuild(const Particles& p, double time) const {
   // crossed) plus bulk.a1 (since the selection): a bound on their pairs
   // without another pass. The intruders' own displacements are exact.
   const double since_build = time - build_time_;
-  const double g = settings_.affine_shear_rate, u0 = settings_.affine_offset_velocity;
-  double i1 = 0.0, i2 = 0.0;  // the two largest intruder displacements since then
-  for (const std::uint32_t t : intruders_) {
-    const double d = std::sqrt(streaming_displacement2(p.x[t], p.y[t], p.z[t], x0_[t], y0_[t],
-                                                       z0_[t], g, u0, since_build));
-    if (d > i1) { i2 = i1; i1 = d; }
-    else i2 = std::max(i2, d);
-  }
+  const double g = settings_.affine_shear_rate;
+  const Top2 in = intruder_displacements(p, since_build);
   const double bulk_max =
       select_outer_max_ * (1.0 + std::abs(g) * since_select) + bulk.a1;
-  const double partner = std::max(bulk_max, i2);
-  return closes({i1, partner}, since_build, max_pair_cutoff_, settings_.skin);
+  const double partner = std::max(bulk_max, in.a2);
+  return closes({in.a1, partner}, since_build, max_pair_cutoff_, settings_.skin);
+}
+
+VerletList::Top2 VerletList::intruder_displacements(const Particles& p, double dt) const {
+  const double g = settings_.affine_shear_rate, u0 = settings_.affine_offset_velocity;
+  Top2 m{0.0, 0.0};
+  for (const std::uint32_t t : intruders_)
+    m = merge(m, {std::sqrt(streaming_displacement2(p.x[t], p.y[t], p.z[t], x0_[t], y0_[t],
+                                                    z0_[t], g, u0, dt)),
+                  0.0});
+  return m;
+}
+
+VerletList::Top2 VerletList::merge(Top2 a, Top2 b) {
+  // The two largest of {a1, a2, b1, b2}, given a1 >= a2 and b1 >= b2.
+  if (a.a1 >= b.a1) return {a.a1, std::max(a.a2, b.a1)};
+  return {b.a1, std::max(b.a2, a.a1)};
 }
 
 bool VerletList::closes(Top2 m, double dt, double cutoff, double margin) const {

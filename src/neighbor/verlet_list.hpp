@@ -121,6 +121,9 @@ class VerletList {
   // The displacement criterion: could some pair of separation up to
   // `cutoff` have closed by `margin` in `dt`, given the top two?
   bool closes(Top2 m, double dt, double cutoff, double margin) const;
+  // The two largest intruder displacements since the cell search, `dt` ago.
+  Top2 intruder_displacements(const Particles& p, double dt) const;
+  static Top2 merge(Top2 a, Top2 b);
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).
