@@ -143,8 +143,10 @@ TEST(FastPath, SumsDoNotDependOnWhichThreadSweepsWhichBlock) {
   };
   const auto blocks = static_cast<std::ptrdiff_t>(a.swept_by.size());
   ASSERT_GE(blocks, 4);
-  EXPECT_EQ(swept(a, 1), blocks - 1) << "thread 0 stalled in its first block";
-  EXPECT_EQ(swept(b, 0), blocks - 1) << "thread 1 stalled in its first block";
+  // (all of them if the stalled thread started late: the other takes its
+  // region too)
+  EXPECT_GE(swept(a, 1), blocks - 1) << "thread 0 stalled in its first block";
+  EXPECT_GE(swept(b, 0), blocks - 1) << "thread 1 stalled in its first block";
   for (const Result* r : {&b, &c}) {
     for (auto f : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx,
                    &Particles::ty, &Particles::tz})
