@@ -323,15 +323,16 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       std::atomic_ref<std::uint8_t> c(claimed_[q]);
       return c.load(std::memory_order_relaxed) == 0 && c.exchange(1, std::memory_order_relaxed) == 0;
     };
-    // Own region forward (a block taken from it means the rest was taken
-    // too: thieves go backward), then the other regions backward.
+    // Own region forward (thieves go backward, so a block taken from it
+    // means the rest was taken too), then the other regions backward.
     int mine = me * kBlocksPerThread;
     const int mine_end = mine + kBlocksPerThread;
     int region = 1, back = -1;
     const auto next = [&]() -> int {
-      while (mine < mine_end)
+      while (mine < mine_end) {
         if (claim(mine)) return mine++;
-        else mine = mine_end;
+        mine = mine_end;  // taken by a thief, and so are the rest
+      }
       for (; region < nthreads; ++region, back = -1) {
         const int t = (me + region) % nthreads;
         if (back < 0) back = (t + 1) * kBlocksPerThread - 1;

@@ -85,11 +85,12 @@ class ContactForces {
                const RangeFn* tail_range = nullptr);
 
   // The thread that swept each block in the last multi-threaded compute
-  // (diagnostics and tests: the blocks are claimed as threads become free).
+  // (diagnostics and tests: each thread sweeps its own region, then takes
+  // what is left of the others').
   const std::vector<int>& swept_by() const { return swept_by_; }
 
  private:
-  // Per thread block (block q runs on thread q mod T):
+  // Per block (kBlocksPerThread per thread, in regions: see block_start):
   std::vector<std::uint32_t> split_;           // block q owns particles [split_[q], split_[q+1])
   std::vector<std::uint32_t> reach_;           // it finishes [reach_[q], split_[q+1]) itself
   std::vector<std::size_t> band_;              // particles beyond its range that its pairs reach
