@@ -612,7 +612,7 @@ VerletList::Top2 VerletList::displacements(const Particles& p, const std::vector
   const std::size_t n = p.size();
   const double g = settings_.affine_shear_rate;
   const double u0 = settings_.affine_offset_velocity;
-  double m1 = 0.0, m2 = 0.0;  // squared
+  Top2 m{0.0, 0.0};  // squared
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
   const double* x0 = x0v.data(); const double* y0 = y0v.data(); const double* z0 = z0v.data();
   const auto disp2 = [=](std::size_t k) {
@@ -650,12 +650,9 @@ VerletList::Top2 VerletList::displacements(const Particles& p, const std::vector
       }
     stretch(from, hi);
 #pragma omp critical
-    for (int l = 0; l < kLanes; ++l) {
-      if (a1[l] > m1) { m2 = std::max(m1, a2[l]); m1 = a1[l]; }
-      else m2 = std::max(m2, a1[l]);
-    }
+    for (int l = 0; l < kLanes; ++l) m = merge(m, {a1[l], a2[l]});
   }
-  return {std::sqrt(m1), std::sqrt(m2)};
+  return {std::sqrt(m.a1), std::sqrt(m.a2)};
 }
 
 }  // namespace granlift::neighbor
