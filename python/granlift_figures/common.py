@@ -3,12 +3,44 @@ import numpy as np
 import matplotlib.pyplot as plt
 
 from . import style
+from .data import flow_of
+from .registry import Skip
 from .theory import TheoryUnavailable
+
+BASE_TXT = "R=3, P0=1000 Pa, gamma0=5 1/s"
 
 LABEL_US = r"$u_\mathrm{s}$ (m/s)"
 LABEL_USS = r"$u^*_\mathrm{s}$"
 LABEL_FL = r"$F_\mathrm{L}$ (N)"
 LABEL_FLS = r"$F^*_\mathrm{L}$"
+
+
+def main_set_or_skip(ctx, fig, nonneg=True):
+    """The base set, else (with a note) the largest fixed non-rotating set."""
+    s, is_base = ctx.study.main_set(nonneg=nonneg)
+    if s is None:
+        raise Skip("no rows with a fixed, non-rotating intruder (case.intruder.motion="
+                   "fixed, case.intruder.rotation=none)")
+    if not is_base:
+        ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
+                 % (fig, BASE_TXT, style.set_text(s.key)))
+    return s
+
+
+def pick_flow(ctx, fig, sets):
+    """Sets of the base flow when there are any, else of the flow with the
+    most rows (noted)."""
+    base = [s for s in sets if s.is_base_flow()]
+    if base:
+        return base
+    counts = {}
+    for s in sets:
+        counts[flow_of(s)] = counts.get(flow_of(s), 0) + len(s)
+    best = max(counts, key=counts.get)
+    chosen = [s for s in sets if flow_of(s) == best]
+    ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
+             % (fig, BASE_TXT, style.set_text(chosen[0].key)))
+    return chosen
 
 
 def new_figure(width=style.SINGLE_COL, height=2.6, ncols=1, nrows=1, **kw):

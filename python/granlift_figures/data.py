@@ -3,7 +3,7 @@
 ``DIR/results.csv``    one row per case (case.*, measure.*, scaled.*, ...)
 ``DIR/cases/<name>/timeseries.csv``  per-case time series
 ``DIR/fluid/fluid.csv``              optional CFD results (fluid analogue)
-``DIR/fits.csv``                     optional per-set lift fits (see docs)
+``DIR/fits.csv``                     per-set lift fits (C++ gather; fits.py)
 
 Only the standard library and numpy are used; all values are SI.
 """
@@ -13,6 +13,12 @@ import os
 from collections import OrderedDict, namedtuple
 
 import numpy as np
+
+
+# The columns of an intruder surface map: surface.csv of granlift run
+# (docs/microstructure.md) and fluid_surface_<u>.csv of granlift fluid.
+SURFACE_COLUMNS = ["theta", "phi", "nx", "ny", "nz", "area", "pressure", "shear_x", "shear_y",
+                   "shear_z", "P_z", "tau_z", "sigma_z"]
 
 
 class DataError(Exception):
@@ -60,55 +66,61 @@ def read_csv(path):
 
 
 class Row:
-    """One case of results.csv with typed accessors and derived scales."""
+    """One case of results.csv. Every number is a column of the table (the
+    flattened summary.json of the run): the scales, I, eta, C_D, Re_i and
+    the scaled forces are computed by the C++ (``granlift run``), never here.
+    A column the table lacks raises DataError naming it; a column present
+    but empty for this row reads as nan."""
 
     def __init__(self, raw):
         self.raw = raw
 
-    def text(self, key, default=""):
+    def text(self, key):
         v = self.raw.get(key)
-        return default if v is None else v.strip()
+        if v is None:
+            raise missing_column(key)
+        return v.strip()
 
-    def num(self, key, default=math.nan):
-        v = to_float(self.raw.get(key))
-        return default if math.isnan(v) else v
+    def num(self, key):
+        if key not in self.raw:
+            raise missing_column(key)
+        return to_float(self.raw[key])
+
+    def has(self, key):
+        return key in self.raw
 
     @property
     def name(self):
-        return self.text("name")
+        return self.raw.get("name", "").strip()
 
     @property
     def status(self):
-        return self.text("status").lower()
+        return self.raw.get("status", "").strip().lower()
 
     def ok(self):
         s = self.status
         return not any(b in s for b in _BAD_STATUS)
 
-    # --- case parameters (paper defaults where a column is absent) ---
+    # --- case parameters (inputs) ---
     @property
     def d(self):
-        return self.num("case.bed.diameter", 0.005)
+        return self.num("case.bed.diameter")
 
     @property
     def rho(self):
-        return self.num("case.bed.density", 2500.0)
+        return self.num("case.bed.density")
 
     @property
     def size_ratio(self):
-        return self.num("case.intruder.size_ratio", 3.0)
-
-    @property
-    def d_i(self):
-        return self.size_ratio * self.d
+        return self.num("case.intruder.size_ratio")
 
     @property
     def pressure(self):
-        return self.num("case.flow.pressure", 1000.0)
+        return self.num("case.flow.pressure")
 
     @property
     def shear_rate(self):
-        return self.num("case.flow.shear_rate", 5.0)
+        return self.num("case.flow.shear_rate")
 
     @property
     def slip(self):
@@ -116,68 +128,84 @@ class Row:
 
     @property
     def motion(self):
-        return self.text("case.intruder.motion", "fixed").lower() or "fixed"
+        return self.text("case.intruder.motion").lower()
 
     @property
     def rotation(self):
-        return self.text("case.intruder.rotation", "none").lower() or "none"
+        return self.text("case.intruder.rotation").lower()
 
     @property
     def omega0_scaled(self):
-        return self.num("case.intruder.angular_velocity_scaled", 0.0)
+        return self.num("case.intruder.angular_velocity_scaled")
 
     @property
     def spring_stiffness(self):
         return self.num("case.intruder.spring_stiffness")
 
-    # --- scales (paper Sec. 3.1) ---
-    @property
-    def force_scale(self):
-        v = self.num("derived.lift_scale")
-        return v if v > 0 else self.pressure * (self.d_i + self.d) ** 2 / 4.0
-
-    @property
-    def velocity_scale(self):
-        v = self.num("derived.slip_scale")
-        return v if v > 0 else self.shear_rate * (self.d_i + self.d)
-
-    @property
-    def slip_scaled(self):
-        v = self.num("scaled.slip")
-        return v if not math.isnan(v) else self.slip / self.velocity_scale
-
+    # --- measured (measure.*) ---
     @property
     def lift(self):
         return self.num("measure.lift.mean")
 
     @property
     def lift_sem(self):
-        return self.num("measure.lift.sem", 0.0)
+        return self.num("measure.lift.sem")
+
+    # --- derived scales (derived.*, paper Sec. 3.1-3.2) ---
+    @property
+    def d_i(self):
+        return self.num("derived.intruder_diameter")
 
     @property
-    def lift_scaled(self):
-        v = self.num("scaled.lift")
-        return v if not math.isnan(v) else self.lift / self.force_scale
-
-    @property
-    def lift_scaled_sem(self):
-        v = self.num("scaled.lift_sem")
-        return v if not math.isnan(v) else self.lift_sem / self.force_scale
-
-    @property
-    def drag(self):
-        return self.num("measure.drag.mean")
-
-    @property
-    def drag_sem(self):
-        return self.num("measure.drag.sem", 0.0)
+    def velocity_scale(self):
+        return self.num("derived.slip_scale")
 
     @property
     def inertial_number(self):
-        v = self.num("derived.inertial_number")
-        if not math.isnan(v):
-            return v
-        return self.shear_rate * self.d / math.sqrt(self.pressure / self.rho)
+        return self.num("derived.inertial_number")
+
+    # --- scaled quantities (scaled.*) ---
+    @property
+    def slip_scaled(self):
+        return self.num("scaled.slip")
+
+    @property
+    def lift_scaled(self):
+        return self.num("scaled.lift")
+
+    @property
+    def lift_scaled_sem(self):
+        return self.num("scaled.lift_sem")
+
+    @property
+    def lift_to_drag(self):
+        return self.num("scaled.lift_to_drag")
+
+    @property
+    def lift_to_drag_sem(self):
+        return self.num("scaled.lift_to_drag_sem")
+
+    @property
+    def angular_velocity_scaled(self):
+        return self.num("scaled.angular_velocity")
+
+    # --- drag law (drag_law.*) ---
+    @property
+    def reynolds(self):
+        return self.num("drag_law.reynolds")
+
+    @property
+    def drag_coefficient(self):
+        return self.num("drag_law.drag_coefficient")
+
+    @property
+    def drag_coefficient_sem(self):
+        return self.num("drag_law.drag_coefficient_sem")
+
+
+def missing_column(key, table="results.csv"):
+    return DataError("%s has no column %s (the study predates it; the figures read it "
+                     "from the run summaries, they do not recompute it)" % (table, key))
 
 
 SetKey = namedtuple("SetKey", "shear_rate pressure size_ratio rotation "
@@ -188,10 +216,17 @@ def _r(x):
     return float("%.6g" % x) if not math.isnan(x) else x
 
 
+def make_set_key(shear_rate, pressure, size_ratio, rotation, angular_velocity_scaled,
+                 motion):
+    """The data-set key; omega*_0 counts only for an imposed rotation (the
+    C++ gather groups its fits the same way)."""
+    w = angular_velocity_scaled if rotation == "imposed" else 0.0
+    return SetKey(_r(shear_rate), _r(pressure), _r(size_ratio), rotation, _r(w), motion)
+
+
 def set_key(row):
-    w = row.omega0_scaled if row.rotation == "imposed" else 0.0
-    return SetKey(_r(row.shear_rate), _r(row.pressure), _r(row.size_ratio),
-                  row.rotation, _r(w), row.motion)
+    return make_set_key(row.shear_rate, row.pressure, row.size_ratio, row.rotation,
+                        row.omega0_scaled, row.motion)
 
 
 def flow_of(dataset):
@@ -256,7 +291,15 @@ class Study:
         self.rows = [r for r in self.all_rows if r.ok()]
         self.excluded = len(self.all_rows) - len(self.rows)
         self._fluid = None
-        self._fits = None
+        self._fits = ()
+
+    def fits(self):
+        """{SetKey: fits.Fit} of DIR/fits.csv, or None when the study has no
+        fits.csv."""
+        if self._fits == ():
+            from .fits import read_fits
+            self._fits = read_fits(os.path.join(self.dir, "fits.csv"))
+        return self._fits
 
     # --- data sets ---
     def sets(self, pred=None, need=("slip", "lift"), nonneg=True):
@@ -338,54 +381,3 @@ class Study:
                 order = np.argsort(cols["slip_velocity"])
                 self._fluid = {c: v[order] for c, v in cols.items()}
         return self._fluid or None
-
-    # --- optional fits table ---
-    def fits(self):
-        """{(shear_rate, pressure, size_ratio): {"lift_max":..,"slip_zero":..}}
-        from DIR/fits.csv, or {} when absent/unusable."""
-        if self._fits is None:
-            self._fits = read_fits(os.path.join(self.dir, "fits.csv"))
-        return self._fits
-
-
-_FIT_KEYS = {
-    "shear_rate": ("shear_rate", "case.flow.shear_rate", "gamma0"),
-    "pressure": ("pressure", "case.flow.pressure", "P0"),
-    "size_ratio": ("size_ratio", "case.intruder.size_ratio", "R"),
-    "lift_max": ("lift_max", "fit.lift_max", "F_L_max", "lift_peak"),
-    "slip_zero": ("slip_zero", "fit.slip_zero", "slip_at_zero_lift",
-                  "u_s_zero", "slip_zero_lift"),
-    "rotation": ("rotation", "case.intruder.rotation"),
-    "motion": ("motion", "case.intruder.motion"),
-}
-
-
-def read_fits(path):
-    if not os.path.isfile(path):
-        return {}
-    header, raw = read_csv(path)
-
-    def pick(name):
-        for c in _FIT_KEYS[name]:
-            if c in header:
-                return c
-        return None
-
-    cols = {k: pick(k) for k in _FIT_KEYS}
-    if not all(cols[k] for k in ("shear_rate", "pressure", "size_ratio")) or \
-            not (cols["lift_max"] or cols["slip_zero"]):
-        raise DataError("%s: needs columns shear_rate, pressure, size_ratio and "
-                        "lift_max and/or slip_zero (see docs/figures.md)" % path)
-    out = {}
-    for r in raw:
-        if cols["rotation"] and r[cols["rotation"]].strip().lower() not in ("", "none"):
-            continue
-        if cols["motion"] and r[cols["motion"]].strip().lower() not in ("", "fixed"):
-            continue
-        key = (_r(to_float(r[cols["shear_rate"]])), _r(to_float(r[cols["pressure"]])),
-               _r(to_float(r[cols["size_ratio"]])))
-        out[key] = {
-            "lift_max": to_float(r[cols["lift_max"]]) if cols["lift_max"] else math.nan,
-            "slip_zero": to_float(r[cols["slip_zero"]]) if cols["slip_zero"] else math.nan,
-        }
-    return out

@@ -1,18 +1,25 @@
-"""Drag figures: 6 (C_D vs Re_i) and 7 (lift-to-drag ratio)."""
+"""Drag figures: 6 (C_D vs Re_i) and 7 (lift-to-drag ratio).
+
+C_D, Re_i and -F_L/F_D with their errors are columns of results.csv
+(drag_law.*, scaled.lift_to_drag*), computed by the C++ run summary.
+"""
 import numpy as np
 import matplotlib.pyplot as plt
 
 from . import style
-from .analysis import drag_coefficient, ratio_with_error, reynolds, viscosity
 from .common import LABEL_USS, errorbars, new_figure, outside_legend, place_inset
-from .data import Row
+from .data import DataError
 from .registry import Skip, figure
 
+# The fluid.csv columns of the CFD points of figure 6.
+CFD_DRAG_LAW = ("reynolds", "drag_coefficient")
 
-def _drag_sets(ctx):
+
+def _drag_sets(ctx, need):
+    """Fixed, non-rotating sets at u_s > 0 with finite ``need`` attributes."""
     sets = ctx.study.sets(lambda r: r.motion == "fixed" and r.rotation == "none",
-                          need=("slip", "lift", "drag"))
-    sets = [s.where(lambda r: r.slip > 0 and r.drag != 0) for s in sets]
+                          need=("slip",) + need)
+    sets = [s.where(lambda r: r.slip > 0) for s in sets]
     return [s for s in sets if len(s)]
 
 
@@ -23,42 +30,39 @@ def _ordered(sets):
 
 @figure("fig6", "drag coefficient C_D vs Re_i with 8/Re and 24/Re")
 def fig6(ctx):
-    sets = _drag_sets(ctx)
     fl = ctx.study.fluid()
+    cfd_missing = [] if fl is None else [c for c in CFD_DRAG_LAW if c not in fl]
+    has_cfd = fl is not None and not cfd_missing
+    why = ("no rows with a fixed non-rotating intruder, u_s > 0 and drag_law.reynolds, "
+           "drag_law.drag_coefficient values")
+    try:
+        sets = _drag_sets(ctx, ("reynolds", "drag_coefficient"))
+    except DataError as e:  # an older table without the drag_law columns
+        if not has_cfd:
+            raise
+        sets, why = [], str(e)
     if not sets:
-        if fl is None or "drag" not in fl:
-            raise Skip("no rows with a fixed non-rotating intruder, u_s > 0 and "
-                       "measure.drag.mean")
-        ctx.note("fig6: no DEM drag rows (fixed, non-rotating, u_s > 0, measure.drag.mean); "
-                 "CFD points only")
+        if not has_cfd:
+            raise Skip(why)
+        ctx.note("fig6: no DEM drag rows (%s); CFD points only" % why)
     fig, ax = new_figure(height=2.8)
     allre = []
     for s in _ordered(sets):
         col, mk = style.set_style(s.key)
-        r0 = s.first
-        eta = np.array([viscosity(r) for r in s.rows])
-        u, D, De = s.col("slip"), s.col("drag"), s.col("drag_sem")
-        cd = drag_coefficient(D, r0.rho, r0.d_i, u)
-        cde = drag_coefficient(De, r0.rho, r0.d_i, u)
-        re = reynolds(r0.rho, r0.d_i, u, eta)
+        re = s.col("reynolds")
         allre.extend(re)
-        errorbars(ax, re, cd, cde, col, mk, label=style.set_label(s.key))
-    if fl is not None and "drag" in fl:
-        base = ctx.study.base_set()
-        # fluid.csv is the analogue of the base case; without base-case rows
-        # the paper's base parameters (Row defaults) stand in.
-        r0 = base.first if base is not None else Row({})
-        eta = viscosity(r0)
-        u = fl["slip_velocity"]
-        ok = (u > 0) & np.isfinite(fl["drag"])
-        re = reynolds(r0.rho, r0.d_i, u[ok], eta)
-        allre.extend(re)
-        ax.plot(re, drag_coefficient(fl["drag"][ok], r0.rho, r0.d_i, u[ok]),
-                label="CFD", **style.cfd_kwargs(style.BLACK))
-        ctx.note("fig6: CFD points use rho, d_i and eta of the base case "
-                 "(rho=%g kg/m3, d_i=%g m, eta=%.4g Pa s)" % (r0.rho, r0.d_i, eta))
+        errorbars(ax, re, s.col("drag_coefficient"), s.col("drag_coefficient_sem"), col, mk,
+                  label=style.set_label(s.key))
+    if has_cfd:
+        re, cd = fl["reynolds"], fl["drag_coefficient"]
+        ok = (fl["slip_velocity"] > 0) & np.isfinite(re) & np.isfinite(cd)
+        allre.extend(re[ok])
+        ax.plot(re[ok], cd[ok], label="CFD", **style.cfd_kwargs(style.BLACK))
+    elif fl is None:
+        ctx.note("fig6: no CFD points (no fluid/fluid.csv)")
     else:
-        ctx.note("fig6: no CFD points (no fluid/fluid.csv with a drag column)")
+        ctx.note("fig6: no CFD points (fluid/fluid.csv has no column(s) %s)"
+                 % ", ".join(cfd_missing))
     allre = np.array([x for x in allre if np.isfinite(x) and x > 0])
     if allre.size == 0:
         plt.close(fig)
@@ -80,10 +84,10 @@ def fig6(ctx):
 
 @figure("fig7", "lift-to-drag ratio -F_L/F_D vs u*_s, inset u*_s < 0.3")
 def fig7(ctx):
-    sets = _drag_sets(ctx)
+    sets = _drag_sets(ctx, ("lift_to_drag",))
     if not sets:
-        raise Skip("no rows with a fixed non-rotating intruder, u_s > 0 and "
-                   "measure.drag.mean")
+        raise Skip("no rows with a fixed non-rotating intruder, u_s > 0 and a "
+                   "scaled.lift_to_drag value")
     fig, ax = new_figure(height=2.8)
     style.zero_line(ax)
     small = [s.where(lambda r: r.slip_scaled < 0.3) for s in sets]
@@ -93,17 +97,14 @@ def fig7(ctx):
     ins = None
     px, py = [], []
     for s in _ordered(sets):
-        r, e = ratio_with_error(s.col("lift"), s.col("lift_sem"), s.col("drag"),
-                                s.col("drag_sem"))
         px.extend(s.col("slip_scaled"))
-        py.extend(r)
+        py.extend(s.col("lift_to_drag"))
     ax.plot(px, py, ls="none")  # sets the limits before the inset is placed
     if want_inset:
         ins, _ = place_inset(ax, px, py, w=0.45, h=0.45)
     for s in _ordered(sets):
         col, mk = style.set_style(s.key)
-        r, e = ratio_with_error(s.col("lift"), s.col("lift_sem"), s.col("drag"),
-                                s.col("drag_sem"))
+        r, e = s.col("lift_to_drag"), s.col("lift_to_drag_sem")
         x = s.col("slip_scaled")
         errorbars(ax, x, r, e, col, mk, label=style.set_label(s.key))
         if ins is not None:

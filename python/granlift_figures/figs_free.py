@@ -5,7 +5,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 
 from . import style
-from .common import LABEL_USS, new_figure, panel_letter
+from .common import new_figure, panel_letter
 from .data import DataError
 from .registry import Skip, figure
 

@@ -4,43 +4,12 @@ import math
 import numpy as np
 
 from . import style
-from .analysis import parabolic_peak, zero_crossing
-from .common import (LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS,
-                     corners_by_emptiness, errorbars, finite_curve, new_figure,
-                     panel_letter, place_inset, theory_curves, top_scaled_axis)
+from .common import (BASE_TXT, LABEL_FL, LABEL_FLS, LABEL_US, LABEL_USS,
+                     corners_by_emptiness, errorbars, finite_curve, main_set_or_skip,
+                     new_figure, panel_letter, pick_flow, place_inset, theory_curves,
+                     top_scaled_axis)
 from .data import flow_of
 from .registry import Skip, figure
-
-BASE_TXT = "R=3, P0=1000 Pa, gamma0=5 1/s"
-
-
-def main_set_or_skip(ctx, fig, nonneg=True):
-    """The base set, else (with a note) the largest fixed non-rotating set."""
-    s, is_base = ctx.study.main_set(nonneg=nonneg)
-    if s is None:
-        raise Skip("no rows with a fixed, non-rotating intruder (case.intruder.motion="
-                   "fixed, case.intruder.rotation=none)")
-    if not is_base:
-        ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
-                 % (fig, BASE_TXT, style.set_text(s.key)))
-    return s
-
-
-def _pick_flow(ctx, fig, sets):
-    """Sets of the base flow when there are any, else of the flow with the
-    most rows (noted)."""
-    base = [s for s in sets if s.is_base_flow()]
-    if base:
-        return base
-    counts = {}
-    for s in sets:
-        counts[flow_of(s)] = counts.get(flow_of(s), 0) + len(s)
-    best = max(counts, key=counts.get)
-    chosen = [s for s in sets if flow_of(s) == best]
-    ctx.note("%s: no rows for the paper's base case (%s); drawn for %s"
-             % (fig, BASE_TXT, style.set_text(chosen[0].key)))
-    return chosen
-
 
 @figure("fig2", "F_L vs u_s, base set, with Saffman and Shi-Rzehak fluid lift")
 def fig2(ctx):
@@ -142,21 +111,13 @@ def fig4(ctx):
     ctx.save(fig, "fig4_lift_vs_slip_parameters")
 
 
-def _set_fit(ctx, s):
-    """(F_L,max, u_s at F_L = 0, source) of a data set."""
-    u, F, e = s.col("slip"), s.col("lift"), s.col("lift_sem")
-    pos = u > 0
-    fm = math.nan
-    uz = math.nan
-    src = "python least-squares"
-    fit = ctx.study.fits().get((s.key.shear_rate, s.key.pressure, s.key.size_ratio))
-    if fit:
-        fm, uz, src = fit["lift_max"], fit["slip_zero"], "fits.csv"
-    if not math.isfinite(fm) and pos.sum() >= 1:
-        fm = parabolic_peak(u[pos], F[pos], e[pos])[1]
-    if not math.isfinite(uz) and pos.sum() >= 2:
-        uz = zero_crossing(u[pos], F[pos], e[pos])
-    return fm, uz, src
+def _usable(fit):
+    """Why a fits.csv row cannot place a set in figure 5b, or None."""
+    if not (math.isfinite(fit.lift_max) and fit.lift_max > 0):
+        return "no positive lift maximum"
+    if not (math.isfinite(fit.zero_crossing_slip) and fit.zero_crossing_slip > 0):
+        return "no zero crossing of F_L"
+    return None
 
 
 @figure("fig5", "scaled lift (a) F*_L vs u*_s; (b) F_L/F_L,max vs u_s/u_s,F=0")
@@ -164,6 +125,7 @@ def fig5(ctx):
     sets = ctx.study.fixed_nonrotating_sets()
     if not sets:
         raise Skip("no rows with a fixed non-rotating intruder")
+    fits = ctx.study.fits()
     fig, (a, b) = new_figure(width=style.DOUBLE_COL, height=2.8, ncols=2)
     style.zero_line(a)
     style.zero_line(b)
@@ -171,28 +133,28 @@ def fig5(ctx):
                                           s.key.pressure, s.key.size_ratio))
     inset_pts = []
     bx, by = [], []
-    srcs = set()
     for s in ordered:
         col, mk = style.set_style(s.key)
         lab = style.set_label(s.key)
         errorbars(a, s.col("slip_scaled"), s.col("lift_scaled"),
                   s.col("lift_scaled_sem"), col, mk, label=lab)
-        if int((s.col("slip") > 0).sum()) < 3:
-            ctx.note("fig5b: set %s left out (fewer than 3 points with u_s > 0 to fit)"
-                     % style.set_text(s.key))
+        if fits is None:
             continue
-        fm, uz, src = _set_fit(ctx, s)
-        if not (math.isfinite(fm) and fm > 0 and math.isfinite(uz) and uz > 0):
-            ctx.note("fig5b: set %s left out (%s)" % (
-                style.set_text(s.key), "no positive lift maximum" if not
-                (math.isfinite(fm) and fm > 0) else "no zero crossing of F_L"))
+        fit = fits.get(s.key)
+        why = "not in fits.csv" if fit is None else _usable(fit)
+        if why:
+            note = fit.fit_note if fit is not None and fit.fit_note else ""
+            ctx.note("fig5b: set %s left out (%s%s)" % (
+                style.set_text(s.key), why, "; fits.csv: " + note if note else ""))
             continue
-        srcs.add(src)
-        errorbars(b, s.col("slip") / uz, s.col("lift") / fm, s.col("lift_sem") / fm,
-                  col, mk, label=lab)
-        bx.extend(s.col("slip") / uz)
-        by.extend(s.col("lift") / fm)
-        inset_pts.append((s.first.inertial_number, uz / s.first.velocity_scale, col, mk))
+        # The normalisation of panel (b): points over the set's fitted values.
+        x = s.col("slip") / fit.zero_crossing_slip
+        y = s.col("lift") / fit.lift_max
+        errorbars(b, x, y, s.col("lift_sem") / fit.lift_max, col, mk, label=lab)
+        bx.extend(x)
+        by.extend(y)
+        inset_pts.append((fit.inertial_number, fit.zero_crossing_slip_scaled,
+                          fit.zero_crossing_slip_scaled_sem, col, mk))
     a.set_xlabel(LABEL_USS)
     a.set_ylabel(LABEL_FLS)
     handles, labels = a.get_legend_handles_labels()
@@ -204,19 +166,24 @@ def fig5(ctx):
     b.set_ylabel(r"$F_\mathrm{L}/F_\mathrm{L,max}$")
     panel_letter(b, "b", x=-0.16)
     if inset_pts:
-        ctx.note("fig5b: F_L,max and u_s,F_L=0 from %s" % " and ".join(sorted(srcs)))
+        ctx.note("fig5b: F_L,max and u_s,F_L=0 from fits.csv")
         ins, _ = place_inset(b, bx, by, w=0.4, h=0.4)
-        for I, us0, col, mk in inset_pts:
-            ins.plot([I], [us0], color=col, marker=mk, mfc="white", mec=col,
-                     ls="none", ms=3.5, mew=0.8)
+        for I, us0, us0e, col, mk in inset_pts:
+            ins.errorbar([I], [us0], yerr=[us0e if math.isfinite(us0e) else 0.0],
+                         color=col, marker=mk, mfc="white", mec=col, ls="none", ms=3.5,
+                         mew=0.8, elinewidth=0.5, capsize=1.0)
         ins.set_xlabel(r"$I$", fontsize=7, labelpad=1)
         ins.set_ylabel(r"$u^*_{\mathrm{s},F_\mathrm{L}=0}$", fontsize=7, labelpad=2)
         ins.tick_params(labelsize=6, pad=1.5)
         ins.margins(0.15)
     else:
-        b.text(0.5, 0.5, "no set with a lift maximum\nand a zero crossing",
+        why = ("no fits.csv in the study directory (the C++ gather of granlift sweep "
+               "writes it)" if fits is None else
+               "no data set has both a lift maximum and a zero crossing in fits.csv")
+        b.text(0.5, 0.5, "no fits.csv" if fits is None else
+               "no set with a lift maximum\nand a zero crossing",
                transform=b.transAxes, ha="center", va="center", color="0.5")
-        ctx.note("fig5b: no data set has both a lift maximum and a zero crossing")
+        ctx.note("fig5b: " + why)
     fig.subplots_adjust(wspace=0.3)
     ctx.save(fig, "fig5_scaled_lift")
 
@@ -228,7 +195,7 @@ def fig12a(ctx):
     if not rot:
         raise Skip("no rows with a rotating intruder (case.intruder.rotation="
                    "imposed or free)")
-    rot = _pick_flow(ctx, "fig12a", rot)
+    rot = pick_flow(ctx, "fig12a", rot)
     sets = list(rot)
     plain = st.flow_set(flow_of(rot[0]))
     if plain is not None:
@@ -251,21 +218,24 @@ def fig12a(ctx):
     free = [s for s in sets if s.key.rotation == "free"]
     if free:
         s = free[0].finite("slip_scaled")
-        g = s.col("shear_rate")
-        w = np.array([r.num("measure.angular_velocity.mean") for r in s.rows])
-        we = np.array([r.num("measure.angular_velocity.sem", 0.0) for r in s.rows])
+        w = s.col("angular_velocity_scaled")
+        if s.rows and s.first.has("scaled.angular_velocity_sem"):
+            we = np.array([r.num("scaled.angular_velocity_sem") for r in s.rows])
+        else:
+            we = np.full(len(w), np.nan)
+            ctx.note("fig12a: inset without error bars (results.csv has no column "
+                     "scaled.angular_velocity_sem)")
         ok = np.isfinite(w)
         if ok.any():
             ins, _ = place_inset(ax, px, py, w=0.4, h=0.38)
             ins.axhline(0, color="0.6", lw=0.4)
-            ins.errorbar(s.col("slip_scaled")[ok], (w / g)[ok], yerr=(we / g)[ok],
-                         **dict(style.data_kwargs(style.GREEN, "D"), ms=3, lw=0.5,
-                                ls="-"))
+            errorbars(ins, s.col("slip_scaled")[ok], w[ok], we[ok], style.GREEN, "D",
+                      ms=3, lw=0.5, ls="-")
             ins.set_xlabel(LABEL_USS, fontsize=7, labelpad=1)
             ins.set_ylabel(r"$\omega^*$", fontsize=7, labelpad=1)
             ins.tick_params(labelsize=6, pad=1.5)
         else:
-            ctx.note("fig12a: inset omitted, no measure.angular_velocity.mean values")
+            ctx.note("fig12a: inset omitted, no scaled.angular_velocity values")
     else:
         ctx.note("fig12a: inset omitted, no freely rotating set")
     ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=2,
@@ -278,21 +248,18 @@ def figA1(ctx):
     st = ctx.study
     spring = st.sets(lambda r: r.motion == "spring_z" and r.rotation == "none",
                      need=("slip",))
-    spring = [s.where(lambda r: math.isfinite(r.num("measure.intruder_z.mean"))
-                      and math.isfinite(r.spring_stiffness)) for s in spring]
+    if not spring:
+        raise Skip("no rows with case.intruder.motion=spring_z")
+    spring = [s.where(lambda r: math.isfinite(r.num("measure.spring_lift.mean")))
+              for s in spring]
     spring = [s for s in spring if len(s)]
     if not spring:
-        raise Skip("no rows with case.intruder.motion=spring_z (and intruder_z, "
-                   "spring_stiffness)")
-    s = max(_pick_flow(ctx, "figA1", spring), key=len)
+        raise Skip("no spring_z row with a measure.spring_lift.mean value")
+    s = max(pick_flow(ctx, "figA1", spring), key=len)
     k = s.col("spring_stiffness")
-    z = np.array([r.num("measure.intruder_z.mean") for r in s.rows])
-    ze = np.array([r.num("measure.intruder_z.sem", 0.0) for r in s.rows])
-    # measure.spring_lift (k <z_i>, from the run) when the table has it.
+    # k <z_i> and its error as the run writes them (measure.spring_lift).
     fs = np.array([r.num("measure.spring_lift.mean") for r in s.rows])
     fse = np.array([r.num("measure.spring_lift.sem") for r in s.rows])
-    fs = np.where(np.isfinite(fs), fs, k * z)
-    fse = np.where(np.isfinite(fse), fse, k * ze)
     fig, ax = new_figure(height=2.6)
     style.zero_line(ax)
     direct = st.flow_set(flow_of(s))

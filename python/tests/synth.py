@@ -1,6 +1,10 @@
 """Synthetic granlift study directories for the figure tests.
 
-The numbers follow the paper's shapes (not its data):
+It stands in for the C++: results.csv carries every column the summary of
+``granlift run`` writes (derived.*, scaled.*, drag_law.*), fits.csv the
+per-set fits of the gather, with the definitions of the paper (Sec. 3.1-3.2)
+written out here as test data. The numbers follow the paper's shapes (not
+its data):
 F*_L(u*) = C u*(1 - u*/u0*) e^{-u*/2}, maximum 1 at u* = 1 for u0* = 3;
 drag between the 8/Re and 24/Re bounds; a freely rotating intruder with
 omega* = 0.5 at u* = 0 changing sign at u* = 1; free_z trajectories rising to
@@ -62,6 +66,7 @@ class Builder:
         self.rng = random.Random(seed)
         self.rows = []
         self.series = {}
+        self.fit_sets = {}  # set key -> what its fits.csv row needs
 
     def add(self, name, status="ok", **case):
         c = {s: dict(v) for s, v in CASE_DEFAULTS.items()}
@@ -102,11 +107,36 @@ class Builder:
         for q in MEASURES:
             row["measure.%s.mean" % q] = _fmt(m[q][0])
             row["measure.%s.sem" % q] = _fmt(m[q][1])
-        row.update({"scaled.lift": _fmt(F / fs), "scaled.lift_sem": _fmt(noise),
-                    "scaled.slip": _fmt(uss), "derived.inertial_number": _fmt(I),
+        if c["intruder"]["motion"] == "spring_z":
+            row["measure.spring_lift.mean"] = _fmt(k * z)
+            row["measure.spring_lift.sem"] = _fmt(k * m["intruder_z"][1])
+        Fe, Fde = m["lift"][1], m["drag"][1]
+        Pw = m["wall_pressure"][0]
+        drag_law = {"drag_law.reynolds": "", "drag_law.drag_coefficient": "",
+                    "drag_law.drag_coefficient_sem": ""}
+        if us != 0:
+            cd = 8.0 / (RHO * math.pi * di ** 2 * us ** 2)
+            drag_law = {"drag_law.reynolds": _fmt(re),
+                        "drag_law.drag_coefficient": _fmt(cd * abs(Fd)),
+                        "drag_law.drag_coefficient_sem": _fmt(cd * Fde)}
+        row.update({"derived.inertial_number": _fmt(I), "derived.mu_I": _fmt(mu_of_I(I)),
+                    "derived.viscosity": _fmt(eta), "derived.intruder_diameter": _fmt(di),
+                    "derived.lift_scale": _fmt(fs), "derived.slip_scale": _fmt(vs),
+                    "scaled.lift": _fmt(F / fs), "scaled.lift_sem": _fmt(Fe / fs),
+                    "scaled.slip": _fmt(uss), "scaled.angular_velocity": _fmt(omega / g),
+                    "scaled.drag": _fmt(Fd / fs), "scaled.drag_sem": _fmt(Fde / fs),
+                    "scaled.lift_to_drag": _fmt(-F / Fd) if Fd else "",
+                    "scaled.lift_to_drag_sem":
+                        _fmt(math.hypot(Fe / Fd, F * Fde / Fd ** 2)) if Fd else "",
+                    "scaled.lift_by_wall_pressure": _fmt(F / (Pw * (di + D) ** 2 / 4)),
+                    "scaled.lift_by_wall_pressure_sem": _fmt(Fe / (Pw * (di + D) ** 2 / 4)),
                     "particles.total": "25000", "performance.wall_seconds": "12.5",
                     "performance.steps_per_second": "8000"})
+        row.update(drag_law)
         self.rows.append(row)
+        key = (g, P0, R, c["intruder"]["motion"], rot, w0 if rot == "imposed" else 0.0)
+        self.fit_sets.setdefault(key, {"I": I, "u0": u0, "fs": fs, "vs": vs, "n": 0})
+        self.fit_sets[key]["n"] += 1
         if c["intruder"]["motion"] == "free_z":
             self.series[name] = self._trajectory(uss, di)
         return row
@@ -131,13 +161,15 @@ class Builder:
                         "intruder_z": "%.6g" % z, "intruder_wy": "0"})
         return out
 
-    def write(self, outdir):
+    def write(self, outdir, fits=True):
         os.makedirs(outdir, exist_ok=True)
-        cols = list(self.rows[0].keys()) if self.rows else ["name", "status"]
+        cols = list(dict.fromkeys(k for r in self.rows for k in r)) or ["name", "status"]
         with open(os.path.join(outdir, "results.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=cols)
+            w = csv.DictWriter(f, fieldnames=cols, restval="")
             w.writeheader()
             w.writerows(self.rows)
+        if fits:
+            self.write_fits(os.path.join(outdir, "fits.csv"))
         for name, rows in self.series.items():
             d = os.path.join(outdir, "cases", name)
             os.makedirs(d, exist_ok=True)
@@ -145,6 +177,47 @@ class Builder:
                 w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
                 w.writeheader()
                 w.writerows(rows)
+
+
+    def write_fits(self, path):
+        """fits.csv as the C++ gather writes it: the exact maximum and zero
+        of the synthetic F*_L for each fixed non-rotating set; the other sets
+        get no numbers and a fit_note."""
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(FITS_COLUMNS)
+            for i, (key, v) in enumerate(self.fit_sets.items()):
+                g, P0, R, motion, rot, w0 = key
+                row = {"set": "set%d" % i, "shear_rate": g, "pressure": P0, "size_ratio": R,
+                       "motion": motion, "rotation": rot, "angular_velocity_scaled": w0,
+                       "inertial_number": v["I"], "points": v["n"]}
+                if motion == "fixed" and rot == "none":
+                    u0, um = v["u0"], peak_slip(v["u0"])
+                    row.update({"lift_max_scaled": 1.0, "lift_max_scaled_sem": 0.02,
+                                "slip_at_lift_max_scaled": um,
+                                "slip_at_lift_max_scaled_sem": 0.05,
+                                "zero_crossing_slip_scaled": u0,
+                                "zero_crossing_slip_scaled_sem": 0.04,
+                                "lift_max": v["fs"], "lift_max_sem": 0.02 * v["fs"],
+                                "zero_crossing_slip": u0 * v["vs"],
+                                "zero_crossing_slip_sem": 0.04 * v["vs"], "fit_note": ""})
+                else:
+                    row["fit_note"] = "synthetic: not fitted"
+                w.writerow([_fmt(row[c]) if c in row else "" for c in FITS_COLUMNS])
+
+
+FITS_COLUMNS = ["set", "shear_rate", "pressure", "size_ratio", "motion", "rotation",
+                "angular_velocity_scaled", "inertial_number", "points", "lift_max_scaled",
+                "lift_max_scaled_sem", "slip_at_lift_max_scaled", "slip_at_lift_max_scaled_sem",
+                "zero_crossing_slip_scaled", "zero_crossing_slip_scaled_sem", "lift_max",
+                "lift_max_sem", "zero_crossing_slip", "zero_crossing_slip_sem", "fit_note"]
+
+
+def peak_slip(u0):
+    """u* of the maximum of u(1 - u/u0)e^{-u/2}."""
+    # d/du = 0: u^2/u0 - u(1 + 4/u0) + 2 = 0, smaller root.
+    b = 1 + 4 / u0
+    return (b - math.sqrt(b * b - 8 / u0)) * u0 / 2
 
 
 def full_study(outdir, fluid=True):
@@ -181,19 +254,28 @@ def full_study(outdir, fluid=True):
     return b
 
 
-def write_fluid(outdir):
+def write_fluid(outdir, drag_law=False):
+    """fluid/fluid.csv as granlift fluid writes it; ``drag_law`` adds the
+    reynolds and drag_coefficient columns figure 6 draws its CFD points from
+    (the C_D-Re_i definitions of the DEM rows, base-case rho and eta)."""
     d = os.path.join(outdir, "fluid")
     os.makedirs(d, exist_ok=True)
     eta, a, g = 77.72, 0.0075, 5.0
     with open(os.path.join(d, "fluid.csv"), "w") as f:
         f.write("slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
-                "lift_positive_pressure\n")
+                "lift_positive_pressure%s\n" % (",reynolds,drag_coefficient" if drag_law else ""))
         for u in (0.0, 0.05, 0.1, 0.2, 0.3, 0.5):
             lift = -0.26 * u / (1 + 1.3 * u)
             lh = math.pi * eta * g * a * a
             pp = 1.25 * lh * (1 - math.exp(-(u / 0.1) ** 1.5 / 1.2))
-            f.write("%g,%g,%g,%g,%g,%g,%g\n" % (u, u / 0.1, lift, -6 * math.pi * eta * a * u,
-                                                 4 * math.pi * eta * a ** 3 * g, lh, pp))
+            drag = -6 * math.pi * eta * a * u
+            f.write("%g,%g,%g,%g,%g,%g,%g" % (u, u / 0.1, lift, drag,
+                                              4 * math.pi * eta * a ** 3 * g, lh, pp))
+            if drag_law:
+                re = RHO * 2 * a * u / eta
+                cd = 8 * abs(drag) / (RHO * math.pi * (2 * a * u) ** 2) if u else float("nan")
+                f.write(",%g,%g" % (re, cd))
+            f.write("\n")
 
 
 FAKE_GRANLIFT = textwrap.dedent('''\

@@ -142,15 +142,19 @@ class PartialAndBadInput(unittest.TestCase):
         b = synth.Builder()
         for u in (0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4):
             b.add("u%g" % u, flow__slip_velocity=u)
-        for row in b.rows:  # no drag measured
-            del row["measure.drag.mean"], row["measure.drag.sem"]
+        for row in b.rows:  # an older table: no drag, nor its derived columns
+            for k in [k for k in row if "drag" in k]:
+                del row[k]
         b.write(d)
         p = run_script(d, "--format", "png")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertRegex(p.stdout, r"(?m)^fig2: wrote .*fig2_lift_vs_slip\.png$")
         self.assertRegex(p.stdout, r"(?m)^fig3: skipped, no rows with "
                                    r"case\.intruder\.motion=free_z")
-        self.assertRegex(p.stdout, r"(?m)^fig6: skipped, no rows with .*drag")
+        self.assertRegex(p.stdout, r"(?m)^fig6: skipped, results\.csv has no column "
+                                   r"drag_law\.reynolds")
+        self.assertRegex(p.stdout, r"(?m)^fig7: skipped, results\.csv has no column "
+                                   r"scaled\.lift_to_drag")
         self.assertRegex(p.stdout, r"(?m)^fig12a: skipped, no rows with a rotating")
         self.assertRegex(p.stdout, r"(?m)^figA1: skipped, no rows with "
                                    r"case\.intruder\.motion=spring_z")
@@ -160,23 +164,30 @@ class PartialAndBadInput(unittest.TestCase):
         self.assertRegex(p.stdout, r"(?m)^fig11c: skipped, no fluid lift")
 
     def test_cfd_points_without_dem_drag(self):
-        """fig6 draws the CFD drag alone when the table has no drag; fig2 and
-        fig6 say CFD in their legends only when fluid.csv is there."""
+        """fig6 draws the CFD drag alone when the table has no drag, from
+        fluid.csv's reynolds and drag_coefficient; without those columns it
+        says which are missing and draws no CFD point."""
         d = os.path.join(self.tmp, "nodrag")
         b = synth.Builder()
         for u in (0.0, 0.05, 0.1, 0.2, 0.3):
             b.add("u%g" % u, flow__slip_velocity=u)
         for row in b.rows:
-            del row["measure.drag.mean"], row["measure.drag.sem"]
+            for k in [k for k in row if "drag" in k]:
+                del row[k]
         b.write(d)
-        synth.write_fluid(d)
+        synth.write_fluid(d, drag_law=True)
         p = run_script(d, "--format", "png", "--only", "fig2,fig6")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertRegex(p.stdout, r"(?m)^fig6: wrote .*fig6_drag_coefficient\.png$")
-        self.assertIn("fig6: no DEM drag rows", p.stdout)
-        self.assertIn("fig6: CFD points use rho, d_i and eta of the base case", p.stdout)
+        self.assertIn("fig6: no DEM drag rows (results.csv has no column drag_law.reynolds",
+                      p.stdout)
         self.assertNotIn("fig2: no CFD points", p.stdout)
         check_png(self, os.path.join(d, "figures", "fig6_drag_coefficient.png"))
+        synth.write_fluid(d)  # as granlift fluid writes it today: no C_D, Re_i
+        p = run_script(d, "--format", "png", "--only", "fig6")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"(?m)^fig6: skipped, results\.csv has no column "
+                                   r"drag_law\.reynolds")
 
     def test_other_flow_than_base_case(self):
         d = os.path.join(self.tmp, "r1")
@@ -252,54 +263,175 @@ class PartialAndBadInput(unittest.TestCase):
         self.assertIn("fig3: case freez_u2 left out", p.stdout)
         self.assertRegex(p.stdout, r"(?m)^fig11c: skipped, no fluid lift")
 
-    def test_fits_csv_used(self):
-        d = os.path.join(self.tmp, "f")
+    def test_without_fits_csv_fig5b_says_so(self):
+        d = os.path.join(self.tmp, "nofits")
         synth.full_study(d, fluid=False)
-        with open(os.path.join(d, "fits.csv"), "w") as f:
-            f.write("shear_rate,pressure,size_ratio,lift_max,slip_zero\n"
-                    "5,1000,3,0.1,0.3\n")
+        os.remove(os.path.join(d, "fits.csv"))
         p = run_script(d, "--format", "png", "--only", "fig5")
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertIn("from fits.csv and python least-squares", p.stdout)
+        self.assertRegex(p.stdout, r"(?m)^fig5: wrote ")
+        self.assertIn("fig5b: no fits.csv in the study directory", p.stdout)
+
+    def test_fits_csv_missing_column_is_named(self):
+        d = os.path.join(self.tmp, "badfits")
+        synth.full_study(d, fluid=False)
+        with open(os.path.join(d, "fits.csv"), "w") as f:
+            f.write("shear_rate,pressure,size_ratio,lift_max,slip_zero\n5,1000,3,0.1,0.3\n")
+        p = run_script(d, "--format", "png", "--only", "fig5")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"(?m)^fig5: skipped, .*fits\.csv: missing column\(s\) "
+                                   r"set, motion, rotation, angular_velocity_scaled, "
+                                   r"inertial_number")
+
+    def test_fit_note_of_a_set_without_fit(self):
+        d = os.path.join(self.tmp, "fitnote")
+        synth.full_study(d, fluid=False)
+        path = os.path.join(d, "fits.csv")
+        header, rows = _read(path)
+        for r in rows:
+            if r["shear_rate"] == "10" and r["rotation"] == "none":
+                r["zero_crossing_slip"] = ""
+                r["fit_note"] = "no sign change"
+        _write(path, header, rows)
+        p = run_script(d, "--format", "png", "--only", "fig5")
+        self.assertIn("fig5b: set {gamma0=10 1/s, P0=1000 Pa, R=3} left out (no zero "
+                      "crossing of F_L; fits.csv: no sign change)", p.stdout)
+
+
+def _read(path):
+    with open(path, newline="") as f:
+        r = csv.DictReader(f)
+        return r.fieldnames, list(r)
+
+
+def _write(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=header)
+        w.writeheader()
+        w.writerows(rows)
+
+
+class _Capture:
+    """A rendering context that keeps, per saved figure, every point drawn
+    (lines, markers, error-bar caps) of every axes, then closes it."""
+
+    def __init__(self, study, theory=None):
+        from granlift_figures.registry import Context
+        self.ctx = Context(study, None, [], theory)
+        self.points = {}
+        self.ctx.save = self._save
+
+    def _save(self, fig, stem):
+        import numpy as np
+        import matplotlib.pyplot as plt
+        axes = list(fig.axes)
+        for ax in list(axes):  # insets are child axes
+            axes.extend(ax.child_axes)
+        pts = [ln.get_xydata() for ax in axes for ln in ax.lines]
+        self.points[stem] = np.concatenate([p for p in pts if len(p)]) if pts else np.zeros((0, 2))
+        plt.close(fig)
+
+
+@unittest.skipUnless(HAVE_HERE, "this python3 lacks numpy/matplotlib")
+class ReadsTheColumns(unittest.TestCase):
+    """Each figure plots the C++ columns themselves: the study's columns are
+    scaled by distinct factors (so that no recomputation from the case and
+    measure columns, and no other column, gives the plotted numbers), and the
+    points drawn must be the altered values."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="granlift_cols_")
+        synth.full_study(cls.tmp, fluid=False)
+        cls.factor = {"drag_law.reynolds": 3.0, "drag_law.drag_coefficient": 7.0,
+                      "drag_law.drag_coefficient_sem": 7.0, "scaled.lift_to_drag": 1.7,
+                      "scaled.lift_to_drag_sem": 1.7, "scaled.lift": 1.3,
+                      "scaled.slip": 1.1, "scaled.angular_velocity": 2.3,
+                      "measure.spring_lift.mean": 1.9}
+        path = os.path.join(cls.tmp, "results.csv")
+        header, rows = _read(path)
+        for r in rows:
+            for k, f in cls.factor.items():
+                if r[k]:
+                    r[k] = repr(float(r[k]) * f)
+        _write(path, header, rows)
+        fpath = os.path.join(cls.tmp, "fits.csv")
+        header, rows = _read(fpath)
+        for r in rows:
+            if r["lift_max"]:
+                r["lift_max"] = repr(float(r["lift_max"]) * 1.4)
+                r["zero_crossing_slip"] = repr(float(r["zero_crossing_slip"]) * 0.8)
+                r["zero_crossing_slip_scaled"] = repr(float(r["zero_crossing_slip_scaled"]) + 1)
+                r["inertial_number"] = repr(float(r["inertial_number"]) * 2)
+        _write(fpath, header, rows)
+        with open(path, newline="") as f:
+            cls.rows = list(csv.DictReader(f))
+        with open(fpath, newline="") as f:
+            cls.fits = list(csv.DictReader(f))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def draw(self, name):
+        from granlift_figures.data import Study
+        from granlift_figures.registry import all_figures
+        cap = _Capture(Study(self.tmp))
+        all_figures()[name].func(cap.ctx)
+        return next(iter(cap.points.values()))
+
+    def assertDrawn(self, pts, x, y):
+        import numpy as np
+        for a, b in zip(x, y):
+            hit = np.isclose(pts[:, 0], a, rtol=1e-9, atol=0) & \
+                np.isclose(pts[:, 1], b, rtol=1e-9, atol=0)
+            self.assertTrue(hit.any(), "point (%r, %r) not drawn" % (a, b))
+
+    def fixed_rows(self, col):
+        return [r for r in self.rows if r["case.intruder.motion"] == "fixed" and
+                r["case.intruder.rotation"] == "none" and r["status"] == "ok" and
+                float(r["case.flow.slip_velocity"]) > 0 and r[col]]
+
+    def test_fig6_reads_drag_law(self):
+        rows = self.fixed_rows("drag_law.reynolds")
+        self.assertGreater(len(rows), 50)
+        self.assertDrawn(self.draw("fig6"), [float(r["drag_law.reynolds"]) for r in rows],
+                         [float(r["drag_law.drag_coefficient"]) for r in rows])
+
+    def test_fig7_reads_lift_to_drag(self):
+        rows = self.fixed_rows("scaled.lift_to_drag")
+        self.assertDrawn(self.draw("fig7"), [float(r["scaled.slip"]) for r in rows],
+                         [float(r["scaled.lift_to_drag"]) for r in rows])
+
+    def test_fig5_reads_scaled_columns_and_fits(self):
+        pts = self.draw("fig5")
+        rows = [r for r in self.fixed_rows("scaled.lift")]
+        self.assertDrawn(pts, [float(r["scaled.slip"]) for r in rows],
+                         [float(r["scaled.lift"]) for r in rows])
+        fits = {(r["shear_rate"], r["pressure"], r["size_ratio"]): r for r in self.fits
+                if r["motion"] == "fixed" and r["rotation"] == "none"}
+        for r in rows:  # panel (b): normalised by the fits.csv values
+            f = fits[(r["case.flow.shear_rate"], r["case.flow.pressure"],
+                      r["case.intruder.size_ratio"])]
+            self.assertDrawn(pts, [float(r["case.flow.slip_velocity"]) /
+                                   float(f["zero_crossing_slip"])],
+                             [float(r["measure.lift.mean"]) / float(f["lift_max"])])
+        self.assertDrawn(pts, [float(f["inertial_number"]) for f in fits.values()],
+                         [float(f["zero_crossing_slip_scaled"]) for f in fits.values()])
+
+    def test_fig12a_reads_scaled_angular_velocity(self):
+        rows = [r for r in self.rows if r["case.intruder.rotation"] == "free"]
+        self.assertDrawn(self.draw("fig12a"), [float(r["scaled.slip"]) for r in rows],
+                         [float(r["scaled.angular_velocity"]) for r in rows])
+
+    def test_figA1_reads_spring_lift(self):
+        rows = [r for r in self.rows if r["case.intruder.motion"] == "spring_z"]
+        self.assertDrawn(self.draw("figA1"), [float(r["case.flow.slip_velocity"]) for r in rows],
+                         [float(r["measure.spring_lift.mean"]) for r in rows])
 
 
 @unittest.skipUnless(HAVE_HERE, "this python3 lacks numpy/matplotlib")
 class Units(unittest.TestCase):
-    def test_parabolic_peak_exact(self):
-        import numpy as np
-        from granlift_figures.analysis import parabolic_peak
-        x = np.linspace(0, 0.5, 11)
-        y = 0.1 - 10 * (x - 0.12) ** 2
-        xm, ym = parabolic_peak(x, y, np.full_like(x, 0.01))
-        self.assertAlmostEqual(xm, 0.12, places=9)
-        self.assertAlmostEqual(ym, 0.1, places=9)
-
-    def test_parabolic_peak_at_edge_falls_back(self):
-        from granlift_figures.analysis import parabolic_peak
-        self.assertEqual(parabolic_peak([0, 1, 2, 3], [3, 2, 1, 0]), (0.0, 3.0))
-
-    def test_zero_crossing(self):
-        import numpy as np
-        from granlift_figures.analysis import zero_crossing
-        x = np.linspace(0, 0.6, 13)
-        y = np.where(x < 0.1, x, 0.1 - (x - 0.1))  # peak at 0.1, zero at 0.2
-        self.assertAlmostEqual(zero_crossing(x, y), 0.2, places=9)
-        self.assertTrue(np.isnan(zero_crossing([0, 1, 2], [0, 1, 2])))
-
-    def test_ratio_error(self):
-        from granlift_figures.analysis import ratio_with_error
-        r, e = ratio_with_error(1.0, 0.1, -4.0, 0.0)
-        self.assertAlmostEqual(float(r), 0.25)
-        self.assertAlmostEqual(float(e), 0.025)
-
-    def test_drag_coefficient_stokes(self):
-        import math
-        from granlift_figures.analysis import drag_coefficient, reynolds
-        eta, rho, di, u = 77.65, 2500.0, 0.015, 0.2
-        fd = -3 * math.pi * eta * di * u  # Stokes drag -> C_D = 24/Re
-        self.assertAlmostEqual(float(drag_coefficient(fd, rho, di, u) *
-                                     reynolds(rho, di, u, eta)), 24.0, places=9)
-
     def test_case_toml_roundtrip(self):
         import tomllib
         from granlift_figures.data import Row
@@ -346,6 +478,33 @@ class Units(unittest.TestCase):
         free = np.array([0.0, 1e-6, 3e-6])
         self.assertEqual(_release_index(free), 0)
         self.assertEqual(_release_index(np.zeros(4)), 0)
+
+    def test_figure_modules_import_no_figure_module(self):
+        import ast
+        import glob
+        pkg = os.path.join(PYDIR, "granlift_figures")
+        mods = glob.glob(os.path.join(pkg, "figs_*.py"))
+        self.assertGreaterEqual(len(mods), 5)
+        for path in mods:
+            with open(path) as f:
+                tree = ast.parse(f.read())
+            for node in ast.walk(tree):
+                names = []
+                if isinstance(node, ast.ImportFrom):
+                    names = [node.module or ""] + [a.name for a in node.names]
+                elif isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                bad = [n for n in names if n.split(".")[-1].startswith("figs_")]
+                self.assertFalse(bad, "%s imports %s" % (os.path.basename(path), bad))
+
+    def test_no_rheology_constants_in_the_package(self):
+        """mu(I) (mu_s = 0.36, mu_2 = 0.91, I_c = 0.73) lives in the C++
+        theory module only."""
+        import glob
+        for path in glob.glob(os.path.join(PYDIR, "granlift_figures", "*.py")):
+            with open(path) as f:
+                text = f.read()
+            self.assertNotRegex(text, r"\b0\.(91|73)\b|mu_of_I|MU_S", path)
 
     def test_registry_order_and_names(self):
         from granlift_figures.registry import all_figures

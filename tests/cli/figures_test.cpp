@@ -88,12 +88,36 @@ class Synth {
     const double omega = rotation == "free" ? 0.5 * g * (1 - uss) : w0 * g;
     const double k = 200.0;
     const double z = motion == "spring_z" ? F / k : 0.0;
+    const double Fe = 0.03 * fs_, Fde = 0.02 * std::abs(Fd) + 1e-4;
+    // The summary's derived columns, as granlift run defines them (paper
+    // Sec. 3.1-3.2); empty where undefined (u_s = 0).
+    const double cd = us != 0 ? 8.0 / (rho * M_PI * di * di * us * us) : NAN;
+    auto num = [](double v) {
+      std::ostringstream o;
+      o.precision(10);
+      if (std::isfinite(v)) o << v;
+      return o.str();
+    };
     std::ostringstream r;
     r.precision(10);
     r << name << ",ok," << d << ",2500," << R << "," << motion << "," << k << "," << rotation
-      << "," << w0 << "," << P0 << "," << g << "," << us << "," << F << "," << 0.03 * fs_ << ","
-      << Fd << "," << 0.02 * std::abs(Fd) + 1e-4 << "," << omega << "," << 0.02 * g << "," << z
-      << "," << 1e-5 << "," << fstar << ",0.03," << uss << "," << I << ",20000\n";
+      << "," << w0 << "," << P0 << "," << g << "," << us << "," << F << "," << Fe << "," << Fd
+      << "," << Fde << "," << omega << "," << 0.02 * g << "," << z << "," << 1e-5 << ","
+      << (motion == "spring_z" ? num(k * z) + "," + num(k * 1e-5) : std::string(",")) << ","
+      << fstar << ",0.03," << uss << "," << omega / g << ","
+      << num(Fd != 0 ? -F / Fd : NAN) << ","
+      << num(Fd != 0 ? std::hypot(Fe / Fd, F * Fde / (Fd * Fd)) : NAN) << "," << I << "," << di
+      << "," << vs << "," << fs_ << "," << num(rho * di * std::abs(us) / eta) << ","
+      << num(cd * std::abs(Fd)) << "," << num(cd * Fde) << ",20000\n";
+    if (motion == "fixed" && rotation == "none") {
+      // F*_L has its maximum 2.4730 * 1 * (2/3) e^{-1/2} = 1.0000 at u* = 1
+      // and its zero at u* = 3: the fits the C++ gather would write.
+      auto& f = fits_[{g, P0, R}];
+      f.I = I;
+      f.vs = vs;
+      f.fs = fs_;
+      ++f.points;
+    }
     rows_ += r.str();
     if (motion == "free_z") write_trajectory(name, uss, di + d);
   }
@@ -105,9 +129,24 @@ class Synth {
          "case.intruder.angular_velocity_scaled,case.flow.pressure,case.flow.shear_rate,"
          "case.flow.slip_velocity,measure.lift.mean,measure.lift.sem,measure.drag.mean,"
          "measure.drag.sem,measure.angular_velocity.mean,measure.angular_velocity.sem,"
-         "measure.intruder_z.mean,measure.intruder_z.sem,scaled.lift,scaled.lift_sem,"
-         "scaled.slip,derived.inertial_number,particles.total\n"
+         "measure.intruder_z.mean,measure.intruder_z.sem,measure.spring_lift.mean,"
+         "measure.spring_lift.sem,scaled.lift,scaled.lift_sem,scaled.slip,"
+         "scaled.angular_velocity,scaled.lift_to_drag,scaled.lift_to_drag_sem,"
+         "derived.inertial_number,derived.intruder_diameter,derived.slip_scale,"
+         "derived.lift_scale,drag_law.reynolds,drag_law.drag_coefficient,"
+         "drag_law.drag_coefficient_sem,particles.total\n"
       << rows_;
+    std::ofstream ft(dir_ / "fits.csv");
+    ft << "set,shear_rate,pressure,size_ratio,motion,rotation,angular_velocity_scaled,"
+          "inertial_number,points,lift_max_scaled,lift_max_scaled_sem,slip_at_lift_max_scaled,"
+          "slip_at_lift_max_scaled_sem,zero_crossing_slip_scaled,zero_crossing_slip_scaled_sem,"
+          "lift_max,lift_max_sem,zero_crossing_slip,zero_crossing_slip_sem,fit_note\n";
+    ft.precision(10);
+    int n = 0;
+    for (const auto& [key, f] : fits_)
+      ft << "set" << n++ << "," << key[0] << "," << key[1] << "," << key[2] << ",fixed,none,0,"
+         << f.I << "," << f.points << ",1,0.02,1,0.05,3,0.04," << f.fs << "," << 0.02 * f.fs << ","
+         << 3 * f.vs << "," << 0.04 * f.vs << ",\n";
   }
 
   void write_fluid() const {
@@ -135,8 +174,13 @@ class Synth {
     }
   }
 
+  struct Fit {
+    double I = 0, vs = 0, fs = 0;
+    int points = 0;
+  };
   fs::path dir_;
   std::string rows_;
+  std::map<std::array<double, 3>, Fit> fits_;  // (gamma0, P0, R) of the fixed sets
 };
 
 void full_study(const fs::path& dir) {
