@@ -1,15 +1,18 @@
 """Figures comparing granular with fluid lift: 11c (lift curves), and the
-fluid-analogue sphere maps 11b (leading hemisphere) and 15 ((P > 0, tau = 0))."""
+fluid-analogue sphere maps 11b (leading hemisphere) and 15 ((P > 0, tau = 0)).
+The modified lifts are fluid.csv's (granlift fluid) and granlift theory's."""
+import math
+
 import numpy as np
 import matplotlib.pyplot as plt
 
 from . import style
-from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, new_figure, outside_legend,
-                     theory_curves, top_scaled_axis)
-from . import figs_micro as fm
-from .figs_lift import main_set_or_skip
+from .common import (LABEL_FL, LABEL_US, errorbars, finite_curve, main_set_or_skip,
+                     new_figure, outside_legend, theory_curves, top_scaled_axis)
 from .fluid_data import fluid_surfaces_or_reason
+from .micro_data import MAX_COLUMNS, grid_of, mirrored
 from .registry import Skip, figure
+from .sphere_maps import MapRow, band_edges, label_two_slope, row_norm, sphere_rows, sphere_view
 
 
 @figure("fig11c", "modified fluid lift (leading hemisphere, P>0 & tau=0) vs granular")
@@ -65,23 +68,13 @@ def fig11c(ctx):
 
 # ---------------------------------------------------------------- 11b, 15
 # Sphere maps of the fluid analogue (DIR/fluid/fluid_surface_<u>.csv), drawn
-# with the machinery of the granular maps (figs_micro).
+# as the granular maps are (sphere_maps).
 
 def _fluid_or_skip(ctx):
     fl, why = fluid_surfaces_or_reason(ctx)
     if fl is None:
         raise Skip(why)
     return fl
-
-
-def _lift_check(ctx, name, fl, pairs, col):
-    """Note how the lifts integrated from the maps compare with fluid.csv's
-    (pairs of (u_s, map lift))."""
-    diffs = [(abs(v - fl.row(u, col)), u) for u, v in pairs if np.isfinite(fl.row(u, col))]
-    if diffs:
-        d, u = max(diffs)
-        ctx.note("%s: lift integrated from the map(s) vs fluid.csv %s: largest difference "
-                 "%.2g N (u_s = %g m/s)" % (name, col, d, u))
 
 
 @figure("fig11b", "fluid pressure on the leading hemisphere, normal/tangential stress "
@@ -94,22 +87,22 @@ def fig11b(ctx):
     if abs(us - 5.0) > 1e-6:
         ctx.note("fig11b: drawn at u*_s = %g (no fluid u*_s = 5 surface map)" % us)
     s = fl.surface(u)
-    nt, nph = fm.grid_of(s)
+    nt, nph = grid_of(s)
     lead = s["nx"].reshape(nt, nph) > 0
-    P = fm.mirrored(s, "pressure")
-    norm, cmap, extend = fm.row_norm(P[lead], "signed")
+    P = mirrored(s, "pressure")
+    norm, cmap, extend = row_norm(P[lead], "signed")
     style.apply()
     fig, ax = plt.subplots(figsize=(style.SINGLE_COL, 0.95 * style.SINGLE_COL))
-    pc = fm.sphere_view(ax, s, "pressure", norm, cmap, mask=lead)
+    pc = sphere_view(ax, s, "pressure", norm, cmap, mask=lead)
     # Tractions of the band next to y = 0 (mirror-averaged: at y = 0),
     # leading half, at the rim of the view (the y = 0 great circle).
-    th_c = 0.5 * (fm.band_edges(s)[:-1] + fm.band_edges(s)[1:])
+    th_c = 0.5 * (band_edges(s)[:-1] + band_edges(s)[1:])
     j = int(np.argmin(np.where(th_c > np.pi / 2, th_c, np.inf)))
     ph = 2 * np.pi * (np.arange(nph) + 0.5) / nph
     k = np.sin(ph) > 0
     X, Z = np.sin(ph[k]), np.cos(ph[k])
     Pj = P[j, k]
-    tx, tz = fm.mirrored(s, "shear_x")[j, k], fm.mirrored(s, "shear_z")[j, k]
+    tx, tz = mirrored(s, "shear_x")[j, k], mirrored(s, "shear_z")[j, k]
     nmag = np.abs(Pj)
     top = max(float(nmag.max()), float(np.hypot(tx, tz).max()), 1e-300)
     scale = top / 0.6  # Pa per unit radius
@@ -133,14 +126,10 @@ def fig11b(ctx):
     ax.set_ylim(-1.7, 1.7)
     ax.set_title(r"(b) fluid, leading hemisphere, $u^*_\mathrm{s}=%g$" % us, fontsize=8)
     cb = fig.colorbar(pc, ax=ax, shrink=0.75, pad=0.02, extend=extend)
-    fm.label_two_slope(cb, norm)
+    label_two_slope(cb, norm)
     cb.set_label(r"$P$ (Pa)")
     fig.text(0.02, 0.01, r"view from $-y$ ($x$ right, $z$ up); trailing half (grey) left out; "
              r"arrows: traction in $y=0$", fontsize=6)
-    A = s["area"]
-    m = s["nx"] > 0
-    _lift_check(ctx, "fig11b", fl, [(u, float(np.sum(s["sigma_z"][m] * A[m])))],
-                "lift_leading_hemisphere")
     ctx.save(fig, "fig11b_fluid_leading_hemisphere")
 
 
@@ -148,22 +137,30 @@ def fig11b(ctx):
 def fig15(ctx):
     fl = _fluid_or_skip(ctx)
     slips = fl.slips()
-    if len(slips) > fm.MAX_COLUMNS:
-        idx = np.unique(np.round(np.linspace(0, len(slips) - 1, fm.MAX_COLUMNS)).astype(int))
+    if len(slips) > MAX_COLUMNS:
+        idx = np.unique(np.round(np.linspace(0, len(slips) - 1, MAX_COLUMNS)).astype(int))
         ctx.note("fig15: %d slips available, %d shown" % (len(slips), len(idx)))
         slips = [slips[i] for i in idx]
-    surfs, notes, pairs = [], [], []
+    surfs = []
     for u in slips:
         s = fl.surface(u)
-        # Only P > 0 (P absolute, P0 included) pushes, and no shear: the
-        # stress of a medium that cannot pull, with tau set to zero.
+        # The map of the modification: only P > 0 (P absolute, P0 included)
+        # pushes, and no shear (a medium that cannot pull, tau set to zero).
         s["sigma_z_pp"] = np.where(s["pressure"] > 0, s["P_z"], 0.0)
-        lift = float(np.sum(s["sigma_z_pp"] * s["area"]))
-        pairs.append((u, lift))
         surfs.append(s)
-        notes.append(r"$F_\mathrm{L}=%.3g$ N" % lift)
-    _lift_check(ctx, "fig15", fl, pairs, "lift_positive_pressure")
+    notes = positive_pressure_notes(ctx, fl, slips)
     titles = [r"$u^*_\mathrm{s}=%g$" % fl.slip_scaled(u) for u in slips]
-    row = fm.MapRow(surfs, "sigma_z_pp", r"$\sigma_z$ $(P>0,\,\tau=0)$", "div",
-                    "fluid (CFD)", notes=notes)
-    fm.sphere_rows(ctx, [row], titles, "fig15_fluid_sigma_z_positive_pressure")
+    row = MapRow(surfs, "sigma_z_pp", r"$\sigma_z$ $(P>0,\,\tau=0)$", "div",
+                 "fluid (CFD)", notes=notes)
+    sphere_rows(ctx, [row], titles, "fig15_fluid_sigma_z_positive_pressure")
+
+
+def positive_pressure_notes(ctx, fl, slips):
+    """Panel notes of figure 15: the (P > 0, tau = 0) lift of each slip as
+    granlift fluid computes it (fluid.csv lift_positive_pressure)."""
+    col = "lift_positive_pressure"
+    if fl.table is None or col not in fl.table:
+        ctx.note("fig15: panels without their lift (fluid/fluid.csv has no column %s)" % col)
+        return None
+    lifts = [fl.row(u, col) for u in slips]
+    return [r"$F_\mathrm{L}=%.3g$ N" % v if math.isfinite(v) else "" for v in lifts]

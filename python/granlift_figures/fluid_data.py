@@ -10,8 +10,8 @@
                                       plane (m, m/s in the intruder frame, Pa);
                                       points inside the sphere are left out
 
-<u> is the slip velocity in m/s as ``{:g}`` writes it. u*_s is the table's
-slip_scaled, else u_s / (gamma0 (d_i + d)).
+<u> is the slip velocity in m/s as ``{:g}`` writes it; u*_s is fluid.csv's
+slip_scaled.
 """
 import glob
 import math
@@ -96,16 +96,17 @@ class FluidSet:
                 out[u] = p
         return dict(sorted(out.items()))
 
-    @property
-    def velocity_scale(self):
-        return self.gamma0 * (2 * self.a + self.d)
-
     def slip_scaled(self, u):
-        if self.table is not None and "slip_scaled" in self.table:
-            m = self._rows_at(u)
-            if m.any() and math.isfinite(self.table["slip_scaled"][m][0]):
-                return float(self.table["slip_scaled"][m][0])
-        return u / self.velocity_scale
+        """u*_s of slip u from fluid.csv; DataError when the table or its
+        row for u is missing."""
+        path = os.path.join(self.dir, "fluid.csv")
+        if self.table is None or "slip_scaled" not in self.table:
+            raise DataError("%s: no slip_scaled column (or no table); %s" % (path, HOW))
+        m = self._rows_at(u)
+        if not m.any():
+            raise DataError("%s: no row for slip_velocity %g (fluid_surface/field files "
+                            "for it exist)" % (path, u))
+        return float(self.table["slip_scaled"][m][0])
 
     def slips(self, kind="surface"):
         """Slip velocities u_s >= 0 with a surface (or field) file."""

@@ -1,4 +1,4 @@
-"""Numbers behind the intruder-surface maps (issue 6 validation, paper §3.4).
+"""Numbers behind the intruder-surface maps (paper Sec. 3.4), a diagnostic.
 
 For each case directory with a surface.csv (granlift run), prints:
 - F_z from P_z, from tau_z and in total (area integrals, N), and the measured

@@ -1,4 +1,5 @@
-"""Microstructure figures (figs_micro) rendered from synthetic case files.
+"""Microstructure figures (figs_micro, figs_fluid) rendered from synthetic
+case files, and the readers behind them (micro_data, fluid_data).
 
 Run: python3 -m unittest discover -s python/tests
 """
@@ -30,7 +31,9 @@ def write_case(root, name, us, rotation="none", omega=0.0, R=2.0, d=0.005):
     summ = {"case": {"bed": {"diameter": d}, "intruder": {"size_ratio": R, "rotation": rotation,
                                                          "angular_velocity_scaled": omega},
                      "controller": {"exclusion_radius": 3.0}},
-            "scaled": {"slip": us, "lift": 0.1}}
+            "scaled": {"slip": us, "lift": 0.1},
+            # u_s/gamma0 = u*_s (d_i + d), as granlift run writes it.
+            "profile": {"expected_zero_velocity_z": us * (R + 1) * d}}
     with open(os.path.join(c, "summary.json"), "w") as f:
         json.dump(summ, f)
     nt, nph, a = 6, 16, 0.5 * R * d
@@ -192,16 +195,49 @@ class MicroFigures(unittest.TestCase):
 
     def test_mirror_average_and_vtp_reader(self):
         import numpy as np
-        from granlift_figures import figs_micro as fm
+        from granlift_figures import micro_data as md
         write_case(self.tmp, "u1", 1.0)
-        c = fm.MicroCase(os.path.join(self.tmp, "cases", "u1"))
-        s = fm.read_surface(c)
-        self.assertEqual(fm.grid_of(s), (6, 16))
-        m = fm.mirrored(s, "pressure")
+        c = md.MicroCase(os.path.join(self.tmp, "cases", "u1"))
+        s = md.read_surface(c)
+        self.assertEqual(md.grid_of(s), (6, 16))
+        m = md.mirrored(s, "pressure")
         np.testing.assert_allclose(m, m[::-1, :])
-        a = fm.read_vtp_particles(os.path.join(c.path, "snapshots", "snap_000000.vtp"))
+        a = md.read_vtp_particles(os.path.join(c.path, "snapshots", "snap_000000.vtp"))
         self.assertEqual(a["points"].shape, (19, 3))
         self.assertEqual(int(a["kind"][0]), 2)
+
+    def test_granular_pathlines_are_read_not_integrated(self):
+        """fig9's granular row draws pathlines.csv (integrated by the C++)
+        and never calls the python integrator, which only the fluid row uses."""
+        from granlift_figures import figs_micro as fm, micro_data as md
+        write_case(self.tmp, "u1", 1.0)
+        lines = md.read_pathlines(md.MicroCase(os.path.join(self.tmp, "cases", "u1")))
+        self.assertEqual(len(lines), 2)
+        t, x, z = lines[1]
+        self.assertEqual(len(t), 30)
+        self.assertAlmostEqual(float(z[0]), 0.02)
+
+        def refuse(*a, **k):
+            raise AssertionError("granular pathlines integrated in python")
+        saved, fm.pathlines = fm.pathlines, refuse
+        try:
+            fm.fig9(Ctx(self.tmp, os.path.join(self.tmp, "figs")))
+        finally:
+            fm.pathlines = saved
+
+    def test_missing_summary_key_is_named(self):
+        from granlift_figures import figs_micro as fm
+        from granlift_figures.data import DataError
+        write_case(self.tmp, "u1", 1.0)
+        p = os.path.join(self.tmp, "cases", "u1", "summary.json")
+        with open(p) as f:
+            j = json.load(f)
+        del j["profile"]
+        with open(p, "w") as f:
+            json.dump(j, f)
+        with self.assertRaisesRegex(DataError, r"summary\.json has no "
+                                               r"profile\.expected_zero_velocity_z"):
+            fm.fig9(Ctx(self.tmp, os.path.join(self.tmp, "figs")))
 
 
 @unittest.skipUnless(HAVE, "numpy/matplotlib missing")
@@ -232,18 +268,37 @@ class FluidFigures(unittest.TestCase):
         text = "\n".join(self.ctx.notes)
         self.assertIn("fig10: granular R = 2, fluid R = 3", text)
         self.assertIn("fig9: fluid row R = 3", text)
-        # The maps add up to the table's modified lifts (written consistently).
-        for col in ("lift_leading_hemisphere", "lift_positive_pressure"):
-            m = [n for n in self.ctx.notes if col in n]
-            self.assertTrue(m, text)
-            self.assertRegex(m[0], r"largest difference (\d\.?\d*e-1\d|0) N")
+
+    def test_fig15_lifts_are_fluid_csv_values(self):
+        """The panel lifts of figure 15 are fluid.csv's lift_positive_pressure
+        (the C++ sum), not sums of the maps: a table value unlike the map's
+        sum is what the panel shows."""
+        from granlift_figures import figs_fluid as ff
+        from granlift_figures.fluid_data import FluidSet
+        write_fluid(self.tmp, slips=(0.0, 0.1))
+        path = os.path.join(self.tmp, "fluid", "fluid.csv")
+        with open(path) as f:
+            lines = f.read().splitlines()
+        head = lines[1].split(",")
+        k = head.index("lift_positive_pressure")
+        for i, v in ((2, "0.0123"), (3, "-4.56")):
+            row = lines[i].split(",")
+            row[k] = v
+            lines[i] = ",".join(row)
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        fl = FluidSet(os.path.join(self.tmp, "fluid"))
+        self.assertEqual(ff.positive_pressure_notes(self.ctx, fl, [0.0, 0.1]),
+                         [r"$F_\mathrm{L}=0.0123$ N", r"$F_\mathrm{L}=-4.56$ N"])
+        ff.fig15(self.ctx)
+        self.assertEqual(len(self.ctx.written), 1)
 
     def test_columns_matched_by_slip(self):
-        from granlift_figures import figs_micro as fm
+        from granlift_figures.micro_data import granular_and_fluid
         for us in (0.0, 1.0, 2.0):
             write_case(self.tmp, "u%g" % us, us)
         write_fluid(self.tmp, slips=(0.0, 0.1, 0.5))
-        keys, g, fl, f = fm.granular_and_fluid(self.ctx, "fig10")
+        keys, g, fl, f = granular_and_fluid(self.ctx, "fig10")
         self.assertEqual(keys, [0.0, 1.0, 2.0, 5.0])
         self.assertEqual(sorted(g), [0.0, 1.0, 2.0])
         self.assertEqual(f, {0.0: 0.0, 1.0: 0.1, 5.0: 0.5})
@@ -280,7 +335,7 @@ class FluidFigures(unittest.TestCase):
     def test_fluid_set_reads_units_line_and_grid(self):
         import numpy as np
         from granlift_figures.fluid_data import FluidSet
-        from granlift_figures import figs_micro as fm
+        from granlift_figures.sphere_maps import band_edges
         write_fluid(self.tmp, slips=(0.0, 0.1), nt=8, nph=16)
         fl = FluidSet(os.path.join(self.tmp, "fluid"))
         self.assertAlmostEqual(fl.a, 0.0075)
@@ -290,7 +345,7 @@ class FluidFigures(unittest.TestCase):
         self.assertAlmostEqual(fl.slip_scaled(0.1), 1.0)
         s = fl.surface(0.1)
         # Uniform-theta cells: the band edges come back from the areas.
-        np.testing.assert_allclose(fm.band_edges(s), np.pi * np.arange(9) / 8, atol=1e-7)
+        np.testing.assert_allclose(band_edges(s), np.pi * np.arange(9) / 8, atol=1e-7)
         xs, zs, g = fl.field(0.1)
         self.assertEqual(g["u"].shape, (81, 81))
         self.assertTrue(np.isnan(g["u"][40, 40]))  # inside the sphere
