@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_definitions(-DGRANLIFT_VERSION="${PROJECT_VERSION}")
 add_definitions(-DGRANLIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,7 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
-      libcli11-dev libfmt-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
+      libcli11-dev libfmt-dev zlib1g-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
       python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

@@ -38,7 +38,7 @@ granlift_part(integrate DEPS granlift_core granlift_contact granlift_neighbor)
 granlift_part(control DEPS granlift_core)
 granlift_part(io DEPS granlift_theory granlift_core tomlplusplus::tomlplusplus)
 granlift_part(measure DEPS granlift_core granlift_stats granlift_contact granlift_neighbor granlift_io)
-granlift_part(cell DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
+granlift_part(cell DEPS ZLIB::ZLIB granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_measure granlift_io granlift_stats granlift_theory)
 granlift_part(study DEPS granlift_io)
 if(GRANLIFT_FLUID)

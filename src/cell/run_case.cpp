@@ -11,10 +11,13 @@
 
 #include <fmt/format.h>
 
+#include "cell/run_case.hpp"
+
 #include "cell/shear_cell.hpp"
+#include "cell/summary.hpp"
+#include "io/atomic_file.hpp"
 #include "measure/microstructure.hpp"
 #include "measure/velocity_profile.hpp"
-#include "stats/correlated_mean.hpp"
 
 namespace granlift::cell {
 
@@ -24,23 +27,6 @@ std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
   const auto t = static_cast<long>(s + 0.5);
   return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
-}
-
-void write_json_atomically(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-nlohmann::json estimate(const std::vector<double>& v) {
-  if (v.size() < 4) return {{"mean", v.empty() ? 0.0 : v[0]}, {"sem", nullptr}, {"n", v.size()}};
-  const auto e = stats::mean_with_error(v);
-  return {{"mean", e.mean}, {"sem", e.sem}, {"sem_blocking", e.sem_blocking},
-          {"n", e.n}, {"n_eff", e.n_eff}};
 }
 
 }  // namespace
@@ -58,7 +44,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   ShearCell cell(c);
   auto& sim = cell.sim();
   std::vector<measure::Sample> samples;
-  // --- microstructure (issue 6): surface maps, xz field, snapshots ---
+  // Microstructure: surface maps, xz field, pathlines, snapshots.
   const auto& sc0 = cell.scales();
   measure::MicrostructureSettings ms;
   ms.out_dir = out_dir;
@@ -75,7 +61,6 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   ms.path_z_max = std::max(2.5 * sc0.d_i, 1.2 * std::abs(c.flow.slip_velocity) / c.flow.shear_rate +
                                               2.0 * sc0.d);
   measure::Microstructure micro(ms);
-  // ---
   // Mean velocity profile u(z) over the measure phase, bins of d.
   const double hz = 0.5 * sc0.height + 2.0 * sc0.d;
   measure::VelocityProfile profile(-hz, hz, sc0.d);
@@ -108,9 +93,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     sim.setup();
     micro.maybe_snapshot(0, sim.particles);
   }
-  {
-    std::ofstream(fs::path(out_dir) / "case.resolved.toml") << io::case_to_toml(c);
-  }
+  io::write_file_atomically((fs::path(out_dir) / "case.resolved.toml").string(), io::case_to_toml(c));
 
   const double dt = sim.dt;
   const std::uint64_t total = cell.total_steps();
@@ -165,80 +148,18 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  // Statistics over the measure phase (correlation-aware SE, stats module).
-  std::vector<double> lift, drag, pw, phi, mu, wy, zi;
-  for (const auto& s : samples) {
-    if (s.phase != 3) continue;
-    lift.push_back(s.fz);
-    drag.push_back(s.fx);
-    const double P = 0.5 * (s.p_top + s.p_bottom);
-    pw.push_back(P);
-    phi.push_back(s.packing_fraction);
-    mu.push_back(P != 0 ? s.wall_shear / P : 0.0);
-    wy.push_back(s.intruder_wy);
-    zi.push_back(s.intruder_z);
-  }
-  const auto& sc = cell.scales();
-  nlohmann::json j;
-  j["about"] = "granlift run summary: SI units; measure.* over the measure phase (phase 3); "
-               "sem = standard error of the mean accounting for time correlation (Zhang 2006)";
-  j["case"] = io::case_to_json(c);
-  j["version"] = GRANLIFT_VERSION;
-  const auto leaks = cell.wall_leaks();
-  j["particles"] = {{"total", cell.counts().total}, {"bed", cell.counts().bed},
-                    {"wall", cell.counts().wall}, {"intruder", 1},
-                    {"bed_in_walls", leaks.in_walls}, {"bed_beyond_walls", leaks.beyond}};
-  j["derived"] = {{"inertial_number", sc.inertial_number}, {"mu_I", sc.mu_I},
-                  {"viscosity", sc.viscosity}, {"controller_gain", sc.controller_gain},
-                  {"rayleigh_time", sc.rayleigh_time}, {"intruder_diameter", sc.d_i},
-                  {"lift_scale", sc.lift_scale}, {"slip_scale", sc.slip_scale},
-                  {"domain", {sc.length, sc.width, 2.0 * cell.sample().z_top}}};
-  j["measure"] = {{"lift", estimate(lift)}, {"drag", estimate(drag)},
-                  {"wall_pressure", estimate(pw)}, {"packing_fraction", estimate(phi)},
-                  {"friction_coefficient", estimate(mu)}, {"angular_velocity", estimate(wy)},
-                  {"intruder_z", estimate(zi)}};
-  if (c.intruder.motion == io::IntruderMotion::SpringZ) {
-    const auto ez = estimate(zi);
-    const double k = c.intruder.spring_stiffness;
-    j["measure"]["spring_lift"] = {{"mean", k * ez["mean"].get<double>()},
-                                   {"sem", ez["sem"].is_null() ? nlohmann::json(nullptr)
-                                                               : nlohmann::json(k * ez["sem"].get<double>())}};
-  }
-  const auto& L = j["measure"]["lift"];
-  j["scaled"] = {{"lift", L["mean"].get<double>() / sc.lift_scale},
-                 {"lift_sem", L["sem"].is_null() ? nlohmann::json(nullptr)
-                                                 : nlohmann::json(L["sem"].get<double>() / sc.lift_scale)},
-                 {"slip", c.flow.slip_velocity / sc.slip_scale},
-                 {"angular_velocity", j["measure"]["angular_velocity"]["mean"].get<double>() /
-                                          c.flow.shear_rate}};
-  j["performance"] = {
-      {"particle_steps_per_second",
-       measure_seconds > 0 ? static_cast<double>(measure_steps) * n / measure_seconds : 0.0},
-      {"wall_seconds", wall_seconds},
-      {"threads", omp_get_max_threads()},
-      {"resumed", resumed},
-      {"neighbor_builds", sim.neighbors.builds()},
-      {"contact_list_selections", sim.neighbors.selections()}};
-  {
-    // The linear profile away from the intruder (|z| > exclusion radius) and
-    // the walls (4 d): slope vs gamma0, zero vs -u0/gamma0.
-    const double z_in = c.controller.exclusion_radius * sc.d_i;
-    const double z_out = cell.sample().z_top - 4.0 * sc.d;
-    const auto line = profile.fit(z_in, z_out);
-    j["profile"] = {{"slope", line.slope},
-                    {"slope_relative_to_shear_rate", line.slope / c.flow.shear_rate},
-                    {"zero_velocity_z", line.zero},
-                    {"expected_zero_velocity_z", -c.u0() / c.flow.shear_rate},
-                    {"bins_fitted", line.bins},
-                    {"fit_range_abs_z", {z_in, z_out}}};
-    profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
-  }
-  j["units"] = {{"lift", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
-                {"angular_velocity", "rad/s"}, {"time", "s"}};
+  RunPerformance perf;
+  perf.particle_steps_per_second =
+      measure_seconds > 0 ? static_cast<double>(measure_steps) * n / measure_seconds : 0.0;
+  perf.wall_seconds = wall_seconds;
+  perf.threads = omp_get_max_threads();
+  perf.resumed = resumed;
+  const nlohmann::json j = run_summary(cell, samples, profile, perf);
+  profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);
-  micro.write_outputs();  // surface.csv/.vtp, field_xz.csv, pathlines.csv (issue 6)
-  write_json_atomically(summary_path, j);
+  micro.write_outputs();  // surface.csv/.vtp, field_xz.csv, pathlines.csv
+  io::write_file_atomically(summary_path, j.dump(2) + "\n");
   return j;
 }
 

@@ -1,38 +1,23 @@
 #pragma once
 // The paper's shear cell (He et al., Methods): a gravity-free bed between
 // two rough walls of frozen random particles moving at gamma0 z_wall + u0,
-// periodic in x and y, with an intruder at the origin. Phase 1 holds the
-// walls at pressure P0, phase 2 freezes the gap at its time-averaged value
-// (fixed volume) and lets the flow settle, phase 3 measures.
+// periodic in x and y, with an intruder at the origin. The walls follow the
+// wall protocol (control/wall_protocol.hpp): pressure P0, then fixed volume.
+// This class steps the cell with its boundary conditions and controllers,
+// samples it, and checkpoints it (cell/checkpoint.hpp).
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "cell/geometry.hpp"
+#include "cell/scales.hpp"
 #include "control/streamwise_controller.hpp"
-#include "control/wall_servo.hpp"
+#include "control/wall_protocol.hpp"
 #include "integrate/simulation.hpp"
 #include "io/case.hpp"
 #include "measure/timeseries.hpp"
 
 namespace granlift::cell {
-
-struct CellCounts {
-  std::size_t bed = 0, wall = 0, total = 0;
-};
-
-// Derived scales of a case (SI): what `granlift info` prints and
-// summary.json records.
-struct CellScales {
-  double d = 0, d_i = 0;
-  double inertial_number = 0, mu_I = 0, viscosity = 0;
-  double controller_gain = 0;  // K_s, kg/s
-  double rayleigh_time = 0;    // of the smallest bed particle, s
-  double lift_scale = 0;       // P0 (d_i + d)^2 / 4, N
-  double slip_scale = 0;       // gamma0 (d_i + d), m/s
-  double length = 0, width = 0, height = 0;  // m
-};
-CellScales cell_scales(const io::CaseSpec& c);
 
 // Neighbour-list skins of the cell, in mean bed diameters d (shear_cell.cpp):
 // the cell search's and the contact list's (two-level list).
@@ -73,17 +58,18 @@ class ShearCell {
   measure::Sample sample() const;
 
   // Checkpoint: the whole state, so that a resumed run continues bitwise.
-  // `extra`: opaque bytes stored after the samples (the microstructure
-  // accumulators of run_case, issue 6); read back into *extra if given.
+  // `extra`: opaque bytes stored after the samples (run_case's measurement
+  // accumulators); read back into *extra if given. Reading refuses a
+  // damaged file, or one of another case (only run.measure_time may differ).
   void write_checkpoint(const std::string& path, const std::vector<measure::Sample>& samples,
                         const std::string& extra = {}) const;
   void read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
                        std::string* extra = nullptr);
 
   std::size_t intruder_index() const { return intruder_; }
+  const control::WallProtocol& wall_protocol() const { return protocol_; }
 
  private:
-  void build_bed_and_walls();
   void refresh_indices();
   void post_force(integrate::Simulation& s);
   void require_synchronised(const char* what) const;
@@ -93,25 +79,12 @@ class ShearCell {
   CellCounts counts_;
   integrate::Simulation sim_;
   control::StreamwiseController controller_;
-  control::WallPair walls_;
-  std::uint32_t intruder_tag_ = 0;
+  control::WallProtocol protocol_;
   std::size_t intruder_ = 0;
   std::vector<std::uint32_t> top_, bottom_;  // wall particle indices
-  // State of the phase logic.
-  double gap_sum_ = 0;      // time integral of h over the averaging window
-  double gap_time_ = 0;
-  double target_half_gap_ = 0;
-  bool gap_frozen_ = false;
-  double pressure_ema_ = 0;  // running-average wall pressure during the gap trim, Pa
   // Contact force and torque on the intruder at the last force evaluation.
   double ifx_ = 0, ify_ = 0, ifz_ = 0, ity_ = 0;
   double wall_fz_top_ = 0, wall_fz_bottom_ = 0, wall_fx_top_ = 0, wall_fx_bottom_ = 0;
 };
-
-// Runs a case into `out_dir` (timeseries.csv, summary.json, checkpoint.bin),
-// resuming from the checkpoint if asked. Progress goes to `progress` (one
-// line, rewritten). Returns the summary JSON.
-nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool resume,
-                        std::function<void(const std::string&)> progress);
 
 }  // namespace granlift::cell

@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "cell/shear_cell.hpp"
+#include "cell/run_case.hpp"
 #include "cli/commands.hpp"
 
 #include <fmt/format.h>
