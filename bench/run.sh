@@ -73,12 +73,12 @@ for R in $cases; do
   else
     start=(examples/paper-base.toml --set intruder.size_ratio=$R --warmup "$warmup")
   fi
-  # Per worker count, granlift then LIGGGHTS back to back (the 5x targets
+  # Per worker count, granlift then LIGGGHTS back to back (the ratios
   # compare these pairs). One core: both codes pinned to the same core,
-  # $core (Open MPI would bind its one rank to core 0, granlift's thread
-  # would float: on this VM the two cores' speeds differed by up to 20 %
-  # at times). Two: each code's workers bound one per core (Open MPI's
-  # default for its ranks; OMP_PROC_BIND=true for granlift's threads).
+  # $core (left alone, Open MPI binds its one rank to core 0 and granlift's
+  # thread floats, and the cores of a VM can differ in speed). Two: each
+  # code's workers bound one per core (Open MPI's default for its ranks;
+  # OMP_PROC_BIND=true for granlift's threads).
   for w in 1 2; do
     if [ "$w" -eq 1 ]; then
       pin=(taskset -c "$core"); gomp=(OMP_NUM_THREADS=1); mpi=(--bind-to none)

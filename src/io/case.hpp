@@ -1,7 +1,8 @@
 #pragma once
 // A granlift case: the fully resolved contents of a case file (TOML).
-// Sections, keys and meanings are fixed (issue 3); every key defaults to the
-// paper's value (He et al., JFM, Methods). All quantities SI unless noted.
+// Sections, keys and meanings are fixed (docs/case-files.md); every key
+// defaults to the paper's value (He et al., JFM, §2). All quantities SI
+// unless noted.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -69,7 +70,7 @@ struct RunSpec {
 struct OutputSpec {
   double checkpoint_interval = 0.5;  // simulated s; 0 = off
   double snapshot_interval = 0.0;    // simulated s; 0 = off
-  // Microstructure (issue 6): equal-area bins on the intruder surface for
+  // Microstructure (paper §3.4): equal-area bins on the intruder surface for
   // the contact-stress maps (about this many; see measure/surface_map.hpp)
   // and the xz bin size of the flow field, in bed diameters d.
   int surface_bins = 400;

@@ -1,5 +1,5 @@
 #pragma once
-// The microstructure outputs of a run (issue 6; He et al. JFM §3.4-3.5):
+// The microstructure outputs of a run (He et al., JFM, §3.4-3.5):
 // the intruder surface stress maps (every step of the measure phase), the
 // xz flow field (every sample of the measure phase) with its pathlines,
 // and the ParaView particle snapshots (every output.snapshot_interval, all

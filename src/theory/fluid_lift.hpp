@@ -1,9 +1,9 @@
 #pragma once
 // The Newtonian-fluid analogue of the granular shear flow and the fluid
-// lift-force theories it is compared with (paper Appendix C; physics-methods
-// §4). Frame: the intruder is at rest at z = 0, the far field is
-// u = (gamma0 z - u_s) e_x, lift is along +z. For u_s > 0 the fluid (Saffman)
-// lift is towards -z: F_L < 0 (physics-methods §4, "Direction").
+// lift-force theories it is compared with (paper Appendix C). Frame: the
+// intruder is at rest at z = 0, the far field is u = (gamma0 z - u_s) e_x,
+// lift is along +z. For u_s > 0 the fluid (Saffman) lift is towards -z:
+// F_L < 0 (the sign of the leading term of eq. C.1).
 #include "theory/granular_scaling.hpp"
 
 namespace granlift::theory {
@@ -38,8 +38,8 @@ FluidAnalogue granular_fluid_analogue(double bed_diameter, double intruder_diame
 void validate(const FluidAnalogue& f);
 
 // Re_s = rho_f u_s a / eta (signed with u_s), Re_gamma = rho_f gamma0 a^2 /
-// eta, eps = sqrt(Re_gamma) / |Re_s| = sqrt(gamma0 nu) / |u_s| (Appendix C;
-// physics-methods §4). eps is +inf at u_s = 0.
+// eta, eps = sqrt(Re_gamma) / |Re_s| = sqrt(gamma0 nu) / |u_s| (paper
+// Appendix C, with r_i = a). eps is +inf at u_s = 0.
 double slip_reynolds(const FluidAnalogue& f, double slip);
 double shear_reynolds(const FluidAnalogue& f);
 double saffman_epsilon(const FluidAnalogue& f, double slip);
@@ -48,8 +48,8 @@ double saffman_epsilon(const FluidAnalogue& f, double slip);
 inline constexpr double kSaffmanJInf = 2.255;
 
 // McLaughlin (1991) J(eps) as fitted in paper eq. C.3: the quartic for
-// eps <= 0.23, A (1 + 0.02304/eps^2)^-12.77 above, A = 2.255 (physics-methods
-// §4: the 2.225 printed elsewhere is a typo). eps = +inf gives A.
+// eps <= 0.23, A (1 + 0.02304/eps^2)^-12.77 above, A = J_inf = 2.255 (so
+// that J(inf) = J_inf, as the paper states below eq. C.2). eps = +inf gives A.
 double mclaughlin_j(double eps, double A = kSaffmanJInf);
 
 // Saffman (1965) lift, paper eq. C.1:
