@@ -2,32 +2,15 @@
 
 #include <bit>
 #include <cstdint>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <ostream>
 
 #include <fmt/format.h>
+
+#include "io/atomic_file.hpp"
 
 namespace granlift::io {
 
 namespace {
-
-// Writes through a temporary file and renames, so ParaView never sees half
-// a file of a running simulation.
-template <class F>
-bool atomically(const std::string& path, F&& write) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return false;
-    write(f);
-    f.flush();
-    if (!f) return false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  return !ec;
-}
 
 const char* byte_order() {
   return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
@@ -51,7 +34,8 @@ bool write_particles_vtp(const std::string& path, const Particles& p, double tim
       {"force", "Float64", 3, 3 * n * f64},   {"kind", "UInt8", 1, n},
       {"tag", "UInt32", 1, 4 * n},
       {"connectivity", "Int64", 1, n * 8},     {"offsets", "Int64", 1, n * 8}};
-  return atomically(path, [&](std::ofstream& f) {
+  // Atomically, so ParaView never reads half a file of a running simulation.
+  return try_write_file_atomically(path, [&](std::ostream& f) {
     std::vector<std::uint64_t> offset(arrays.size());
     std::uint64_t o = 0;
     for (std::size_t a = 0; a < arrays.size(); ++a) {
@@ -112,7 +96,7 @@ bool write_particles_vtp(const std::string& path, const Particles& p, double tim
 }
 
 bool write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
-  return atomically(path, [&](std::ofstream& f) {
+  return try_write_file_atomically(path, [&](std::ostream& f) {
     f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
     for (const auto& [t, file] : entries)
       f << fmt::format("  <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
@@ -123,7 +107,7 @@ bool write_pvd(const std::string& path, const std::vector<std::pair<double, std:
 bool write_polygons_vtp(const std::string& path, const std::vector<double>& points,
                         const std::vector<long>& connectivity, const std::vector<long>& offsets,
                         const std::vector<CellArray>& cell_data) {
-  return atomically(path, [&](std::ofstream& f) {
+  return try_write_file_atomically(path, [&](std::ostream& f) {
     f << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\""
       << byte_order() << "\">\n<PolyData>\n<Piece NumberOfPoints=\"" << points.size() / 3
       << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\""

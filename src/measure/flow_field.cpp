@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <numbers>
+#include <ostream>
 #include <stdexcept>
+
+#include <fmt/printf.h>
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/pair_forces.hpp"
+#include "io/atomic_file.hpp"
 
 namespace granlift::measure {
 
@@ -200,36 +202,28 @@ std::vector<PathPoint> FlowField::pathlines(double spacing, double z_max, double
 }
 
 void FlowField::write_csv(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + tmp);
-  std::fprintf(f, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic\n");
-  std::fprintf(f,
-               "# m,m,m/s,m/s,-,Pa,-,Pa | x and z relative to the intruder centre; u, w "
-               "mass-weighted relative to the intruder; slab |y - y_i| <= %.6g m; bins %.6g x "
-               "%.6g m; %llu samples; packing fraction from sphere-bin intersection volumes; "
-               "pressure = -tr(sigma)/3 of the contact virial stress; pressure_kinetic = "
-               "(1/3V) sum m |v - <v>|^2 about the bin's mean velocity\n",
-               s_.slab_half_width, dx_, dz_, static_cast<unsigned long long>(samples_));
-  for (const auto& b : bins())
-    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g\n", b.x, b.z, b.u, b.w,
-                 b.packing_fraction, b.pressure, static_cast<unsigned long long>(b.samples),
-                 b.pressure_kinetic);
-  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
-  if (!ok) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, path);
+  io::write_file_atomically(path, [&](std::ostream& f) {
+    f << "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic\n";
+    f << fmt::sprintf(
+        "# m,m,m/s,m/s,-,Pa,-,Pa | x and z relative to the intruder centre; u, w "
+        "mass-weighted relative to the intruder; slab |y - y_i| <= %.6g m; bins %.6g x "
+        "%.6g m; %llu samples; packing fraction from sphere-bin intersection volumes; "
+        "pressure = -tr(sigma)/3 of the contact virial stress; pressure_kinetic = "
+        "(1/3V) sum m |v - <v>|^2 about the bin's mean velocity\n",
+        s_.slab_half_width, dx_, dz_, static_cast<unsigned long long>(samples_));
+    for (const auto& b : bins())
+      f << fmt::sprintf("%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g\n", b.x, b.z, b.u, b.w,
+                        b.packing_fraction, b.pressure, static_cast<unsigned long long>(b.samples),
+                        b.pressure_kinetic);
+  });
 }
 
 void FlowField::write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + tmp);
-  std::fprintf(f, "line,t,x,z\n# -,s,m,m | pathlines of the mean xz velocity relative to the "
-                  "intruder (RK4, bilinear in the bins); t from the seed\n");
-  for (const auto& q : lines) std::fprintf(f, "%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
-  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
-  if (!ok) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, path);
+  io::write_file_atomically(path, [&](std::ostream& f) {
+    f << "line,t,x,z\n# -,s,m,m | pathlines of the mean xz velocity relative to the "
+         "intruder (RK4, bilinear in the bins); t from the seed\n";
+    for (const auto& q : lines) f << fmt::sprintf("%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
+  });
 }
 
 std::string FlowField::serialize() const {

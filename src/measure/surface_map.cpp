@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <numbers>
+#include <ostream>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/printf.h>
 
+#include "io/atomic_file.hpp"
 #include "io/vtk.hpp"
 
 namespace granlift::measure {
@@ -116,24 +118,21 @@ std::vector<SurfaceBin> SurfaceMap::bins() const {
 }
 
 void SurfaceMap::write_csv(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + tmp);
-  // Header exactly as fluid_surface_<u>.csv; the units line follows, as in
-  // timeseries.csv (readers skip '#' lines).
-  std::fprintf(f, "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z\n");
-  std::fprintf(f,
-               "# rad (polar from +y),rad (azimuth from +z towards +x),-,-,-,m2,Pa (compressive "
-               "> 0),Pa,Pa,Pa,Pa,Pa,Pa | time average over %llu steps of the measure phase; "
-               "n_theta = %d, n_phi = %d equal-area bins; intruder radius %.9g m\n",
-               static_cast<unsigned long long>(samples_), grid_.n_theta, grid_.n_phi, radius_);
-  for (const auto& s : bins())
-    std::fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
-                 s.theta, s.phi, s.nx, s.ny, s.nz, s.area, s.pressure, s.shear_x, s.shear_y,
-                 s.shear_z, s.P_z, s.tau_z, s.sigma_z);
-  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
-  if (!ok) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, path);
+  io::write_file_atomically(path, [&](std::ostream& f) {
+    // Header exactly as fluid_surface_<u>.csv; the units line follows, as in
+    // timeseries.csv (readers skip '#' lines).
+    f << "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z\n";
+    f << fmt::sprintf(
+        "# rad (polar from +y),rad (azimuth from +z towards +x),-,-,-,m2,Pa (compressive "
+        "> 0),Pa,Pa,Pa,Pa,Pa,Pa | time average over %llu steps of the measure phase; "
+        "n_theta = %d, n_phi = %d equal-area bins; intruder radius %.9g m\n",
+        static_cast<unsigned long long>(samples_), grid_.n_theta, grid_.n_phi, radius_);
+    for (const auto& s : bins())
+      f << fmt::sprintf(
+          "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
+          s.theta, s.phi, s.nx, s.ny, s.nz, s.area, s.pressure, s.shear_x, s.shear_y, s.shear_z,
+          s.P_z, s.tau_z, s.sigma_z);
+  });
 }
 
 void SurfaceMap::write_vtp(const std::string& path) const {
