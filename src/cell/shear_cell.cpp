@@ -36,7 +36,7 @@ ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) 
   // within 0.05 d do not touch (R = 1: 11.2k of 18.5k touch), within 0.012
   // d 25 % (14.9k). Against the one-level list of 0.05 d: R = 1 +15 %, R = 3
   // +7 to +10 % on one thread; 0.008, 0.016 and 0.02 d were no better, nor
-  // were outer skins of 0.05 to 0.085 d (2026-12-18, docs/performance.md).
+  // were outer skins of 0.05 to 0.085 d (docs/performance.md).
   sim_.neighbors = neighbor::VerletList({.skin = kSkinPerDiameter * d,
                                          .affine_shear_rate = c.flow.shear_rate,
                                          .affine_offset_velocity = c.u0(),
@@ -184,7 +184,7 @@ void ShearCell::write_checkpoint(const std::string& path,
   h["wall_protocol"] = {{"half_gap", ps.walls.half_gap},       {"velocity", ps.walls.velocity},
                         {"mass", ps.walls.mass},               {"gap_sum", ps.gap_sum},
                         {"gap_time", ps.gap_time},             {"target_half_gap", ps.target_half_gap},
-                        {"gap_frozen", ps.gap_frozen},         {"pressure_ema", ps.pressure_ema}};
+                        {"gap_frozen", ps.gap_frozen},         {"gap_final", ps.gap_final}};
   h["forces"] = {{"intruder", {ifx_, ify_, ifz_, ity_}},
                  {"walls", {wall_fz_top_, wall_fz_bottom_, wall_fx_top_, wall_fx_bottom_}}};
   h["counts"] = {{"bed", counts_.bed}, {"wall", counts_.wall}, {"total", counts_.total}};
@@ -227,7 +227,7 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
     ps.gap_time = w.at("gap_time").get<double>();
     ps.target_half_gap = w.at("target_half_gap").get<double>();
     ps.gap_frozen = w.at("gap_frozen").get<bool>();
-    ps.pressure_ema = w.at("pressure_ema").get<double>();
+    ps.gap_final = w.at("gap_final").get<bool>();
     const auto& fi = h.at("forces").at("intruder");
     const auto& fw = h.at("forces").at("walls");
     ifx_ = fi.at(0); ify_ = fi.at(1); ifz_ = fi.at(2); ity_ = fi.at(3);

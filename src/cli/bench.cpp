@@ -78,7 +78,7 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
   f << fmt::format("timestep {:.17g}\n", sim.dt);
   f << "group bed type 1\ngroup walltop type 2\ngroup wallbot type 3\ngroup intruder type 4\n"
        "group frozen type 2 3 4\n";
-  // Frozen particles are infinitely heavy in m*, as in granlift (trap c).
+  // Frozen particles are infinitely heavy in m*, as in granlift (LIGGGHTS pair_gran_base.h: m* = m_other).
   f << "fix frz frozen freeze\n";
   f << fmt::format("fix mvt walltop move linear {:.17g} 0.0 0.0\n", g * ztop + u0);
   f << fmt::format("fix mvb wallbot move linear {:.17g} 0.0 0.0\n", -g * ztop + u0);

@@ -1,6 +1,6 @@
 // `granlift stats FILE --column NAME [--skip-until T]`: mean and standard
 // error of one column of a time series, with the temporal correlation taken
-// into account as in the paper's error bars (Zhang 2006; physics-methods §1),
+// into account as in the paper's error bars (Zhang 2006, Metrologia 43, S276),
 // and Flyvbjerg–Petersen blocking alongside. Prints one JSON object.
 // Exit 2 for a bad command line, file, column or value (the message names it).
 #include <iostream>

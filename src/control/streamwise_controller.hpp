@@ -2,8 +2,8 @@
 // The streamwise stabilising force of the paper's Methods (after Jing et al.
 // 2022): F_x = K_s (gamma0 z_p + u0 - u_p) on every bed particle whose centre
 // is farther than r_excl from the intruder centre (minimum image). The paper
-// prints gamma0 z_p - u_p; with u0 != 0 the target must include u0
-// (physics-methods §2), otherwise the bed would be driven towards u0 = 0.
+// prints gamma0 z_p - u_p; with u0 != 0 the target must include u0,
+// otherwise the bed would be driven towards u0 = 0.
 #include <cstdint>
 
 #include "core/box.hpp"

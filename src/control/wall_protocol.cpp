@@ -4,9 +4,13 @@
 
 namespace granlift::control {
 
-WallProtocol::WallProtocol(const Phases& phases, const WallPair& walls) : phases_(phases) {
+WallProtocol::WallProtocol(const Phases& phases, const WallPair& walls, const GapSelection& selection)
+    : phases_(phases), selection_(selection) {
   state_.walls = walls;
-  state_.pressure_ema = walls.pressure;
+}
+
+double WallProtocol::relax_time() const {
+  return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 20.0);
 }
 
 void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double fb) {
@@ -16,9 +20,10 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
   const double Tp = phases_.pressure_time;
   if (phases_.at(step_count, dt) == 1) {
     w.pressure_step(ft, fb, dt);
-    // The fixed volume starts from the gap averaged over the end of phase 1.
-    const double window = std::min(0.5, 0.25 * Tp);
-    if (t >= Tp - window) {
+    // The second half of phase 1: the bed has compacted (the gap drifts
+    // for about 1 s from the lattice start) and only breathes about the
+    // gap that carries P0.
+    if (t >= 0.5 * Tp) {
       s.gap_sum += w.half_gap * dt;
       s.gap_time += dt;
     }
@@ -28,25 +33,36 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
     s.target_half_gap = s.gap_time > 0 ? s.gap_sum / s.gap_time : w.half_gap;
     s.gap_frozen = true;
   }
-  // Relax to the target gap with time constant tau. Then, during the settle
-  // phase up to its last quarter, trim the gap slowly on the running-average
-  // wall pressure: the fixed-volume pressure is a steep function of the gap.
-  // The measure phase is strictly fixed-volume.
-  const double tau = std::min(0.02, std::max(phases_.settle_time, dt) / 20.0);
   const double since = t - Tp;
-  const double P0 = w.pressure;
-  const double p_now = w.wall_pressure(ft, fb);
-  constexpr double kEmaTime = 0.05;   // s
-  constexpr double kTrimRate = 0.05;  // 1/s: relative gap rate per unit relative pressure error
-  if (since < 10.0 * tau) {
-    w.velocity = (s.target_half_gap - w.half_gap) / tau;
-    s.pressure_ema = P0;
-  } else if (phases_.at(step_count, dt) == 2 && since < 0.75 * phases_.settle_time) {
-    s.pressure_ema += (p_now - s.pressure_ema) * dt / kEmaTime;
-    w.velocity = -kTrimRate * w.half_gap * (P0 - s.pressure_ema) / P0;
-  } else {
-    w.velocity = 0.0;
+  const double tau = relax_time();
+  const bool servo = phases_.at(step_count, dt) == 2 && since >= 10.0 * tau && since < servo_end();
+  if (servo) {
+    // Slow servo on the instantaneous wall pressure: d ln h/dt = (P - P0) /
+    // (stiffness P0 servo_time). Its time-averaged gap is, like phase 1's,
+    // the gap at which the mean pressure is P0.
+    const double P0 = w.pressure;
+    const double p_now = w.wall_pressure(ft, fb);
+    w.velocity = w.half_gap * (p_now - P0) / (selection_.stiffness * P0 * selection_.servo_time);
+    if (since >= servo_average_start()) {
+      s.gap_sum += w.half_gap * dt;
+      s.gap_time += dt;
+    }
+    return;
   }
+  if (since >= servo_end() && !s.gap_final) {
+    // Both windows together: the fixed-volume gap.
+    s.target_half_gap = s.gap_time > 0 ? s.gap_sum / s.gap_time : w.half_gap;
+    s.gap_final = true;
+  }
+  // Relax to the target gap, then hold it. The final relaxation takes at
+  // most the last quarter of phase 2: phase 3 is strictly fixed-volume.
+  if (phases_.at(step_count, dt) == 3) {
+    w.velocity = 0.0;
+    return;
+  }
+  const double relax = s.gap_final ? std::min(0.02, phases_.settle_time / 40.0) : tau;
+  const double relax_start = s.gap_final ? servo_end() : 0.0;
+  w.velocity = since - relax_start < 10.0 * relax ? (s.target_half_gap - w.half_gap) / relax : 0.0;
 }
 
 }  // namespace granlift::control

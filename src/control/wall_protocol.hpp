@@ -2,7 +2,11 @@
 // The shear cell's wall protocol (paper, Methods): phase 1 holds the walls
 // at pressure P0; phase 2 fixes the volume and lets the flow settle; phase 3
 // measures at that fixed volume. This class decides, step by step, how the
-// wall pair moves: the pressure servo in phase 1, then the fixed gap.
+// wall pair moves. The fixed-volume gap is the time-averaged gap of the
+// walls while the mean wall pressure is held at P0: over the second half
+// of phase 1 (pressure servo), then over a slow pressure servo in the middle
+// of phase 2; the last quarter of phase 2 and all of phase 3 are at that
+// gap. docs/shear-cell.md gives the measurements behind this choice.
 #include <cstdint>
 
 #include "control/wall_pair.hpp"
@@ -25,17 +29,26 @@ struct Phases {
 // Everything the protocol carries from step to step (checkpointed).
 struct WallProtocolState {
   WallPair walls;
-  double gap_sum = 0;          // time integral of h over the averaging window, m s
-  double gap_time = 0;         // length of that window so far, s
-  double target_half_gap = 0;  // the fixed-volume half-gap, m
-  bool gap_frozen = false;
-  double pressure_ema = 0;     // running-average wall pressure during the trim, Pa
+  double gap_sum = 0;          // time integral of h over the averaging windows, m s
+  double gap_time = 0;         // length of those windows so far, s
+  double target_half_gap = 0;  // the gap the walls are relaxing to or held at, m
+  bool gap_frozen = false;     // phase 1 is over
+  bool gap_final = false;      // the fixed-volume gap is chosen
+};
+
+// Tuning of the fixed-volume gap selection (docs/shear-cell.md).
+struct GapSelection {
+  // Nominal stiffness -d ln P / d ln h of the sheared bed at fixed volume,
+  // measured 100-160 at R = 1, P0 = 1000 Pa, gamma0 = 5 1/s: sets the slow
+  // servo's gain so that a pressure error decays in about `servo_time`.
+  double stiffness = 100.0;
+  double servo_time = 0.25;  // s, a little longer than the pressure's correlation time
 };
 
 class WallProtocol {
  public:
   WallProtocol() = default;
-  WallProtocol(const Phases& phases, const WallPair& walls);
+  WallProtocol(const Phases& phases, const WallPair& walls, const GapSelection& selection = {});
 
   // Sets the walls' velocity for the next drift from the contact forces on
   // the walls (z components, N) at step `step_count`.
@@ -49,7 +62,15 @@ class WallProtocol {
   void restore(const WallProtocolState& s) { state_ = s; }
 
  private:
+  // The settle phase's stages, s since its start: relaxation to the phase-1
+  // gap until relax_end, slow servo until servo_end (gap averaged over its
+  // second half), relaxation to the chosen gap, then fixed.
+  double relax_time() const;
+  double servo_end() const { return 0.75 * phases_.settle_time; }
+  double servo_average_start() const { return 0.5 * (10.0 * relax_time() + servo_end()); }
+
   Phases phases_;
+  GapSelection selection_;
   WallProtocolState state_;
 };
 

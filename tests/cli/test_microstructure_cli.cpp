@@ -1,4 +1,4 @@
-// granlift run's microstructure outputs (issue 6): surface.csv/.vtp,
+// granlift run's microstructure outputs: surface.csv/.vtp,
 // field_xz.csv, pathlines.csv, snapshots + snapshots.pvd; a run killed in
 // the measure phase and resumed writes them bitwise identical.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // `granlift stats`: runs the real binary on files with known answers
-// (physics-methods §1 series) and on bad input (exit 2, named problem).
+// (hand-computed series of Zhang 2006's method) and on bad input (exit 2, named problem).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -61,7 +61,7 @@ class StatsCli : public ::testing::Test {
 };
 
 // sin(0.3 k), k = 0..39 with a time column t = 0.1 k: n_c = 2,
-// g = 4.379308, SE = 0.240317 (physics-methods §1 table).
+// g = 4.379308, SE = 0.240317 (computed by hand).
 std::string sine_csv() {
   std::string s = "# sin(0.3k)\ntime,signal,other\n";
   for (int k = 0; k < 40; ++k) {

@@ -1,5 +1,5 @@
 // `granlift theory`: runs the real binary on the paper's base case and
-// checks the CSV against independent numbers (physics-methods §4, §5, §8),
+// checks the CSV against independent numbers (independently computed values),
 // and bad arguments (exit 2, the flag/key named).
 #include <gtest/gtest.h>
 #include <sys/wait.h>

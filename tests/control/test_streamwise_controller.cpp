@@ -1,4 +1,4 @@
-// The streamwise stabilising force (paper's Methods; physics-methods §2):
+// The streamwise stabilising force (paper, Methods):
 // F_x = K_s (gamma0 z + u0 - v_x) on bed particles farther than r_excl from
 // the intruder centre (minimum image); nothing on walls, the intruder, or
 // bed particles inside the exclusion sphere.

@@ -1,4 +1,4 @@
-// The microstructure output keys (issue 6): output.surface_bins and
+// The microstructure output keys: output.surface_bins and
 // output.field_bin -- defaults, overrides, round trip and range errors.
 #include <gtest/gtest.h>
 
