@@ -61,7 +61,7 @@ Vec3 unit(const Vec3& n) {
   return {n[0] / l, n[1] / l, n[2] / l};
 }
 
-// Surface pressure as P0 + A n_x - B n_x n_z (§5).
+// Surface pressure as P0 + A n_x - B n_x n_z.
 struct PressureCoeffs {
   double P0, A, B;
 };
@@ -86,29 +86,48 @@ void validate(const StokesShearFlow& f) {
   if (!std::isfinite(f.pressure)) throw std::invalid_argument("pressure P0 must be finite");
 }
 
+Vec3 stokes_disturbance_velocity(const StokesShearFlow& f, const Vec3& pos) {
+  // Uniform stream U = -u_s e_x, strain E = (gamma/2)(e_x e_z + e_z e_x) and
+  // rotation Omega = (0, gamma/2, 0), each disturbance cancelling its part
+  // of u_inf on r = a.
+  const double x = pos[0], y = pos[1], z = pos[2];
+  const double a = f.radius, gam = f.shear_rate, U = -f.slip_velocity;
+  const double r2 = x * x + y * y + z * z, r = std::sqrt(r2);
+  const double a_r = a / r, a3 = a_r * a_r * a_r, a5 = a3 * a_r * a_r;
+  const double Ux = U * x;  // U . x
+  const double dip = (0.75 * a_r - 0.75 * a3) / r2;
+  double u = U * (-0.75 * a_r - 0.25 * a3) - x * Ux * dip;
+  double v = -y * Ux * dip;
+  double w = -z * Ux * dip;
+  // Strain: E.x = (gamma/2)(z, 0, x), x.E.x = gamma x z.
+  const double xEx = gam * x * z;
+  u += -(0.5 * gam * z) * a5 - 2.5 * x * xEx / r2 * (a3 - a5);
+  v += -2.5 * y * xEx / r2 * (a3 - a5);
+  w += -(0.5 * gam * x) * a5 - 2.5 * z * xEx / r2 * (a3 - a5);
+  // Rotation: Omega x x = (gamma/2)(z, 0, -x).
+  u += -(0.5 * gam * z) * a3;
+  w += (0.5 * gam * x) * a3;
+  return {u, v, w};
+}
+
+Vec3 shear_flow_velocity(const StokesShearFlow& f, const Vec3& x) {
+  return {f.shear_rate * x[2] - f.slip_velocity, 0.0, 0.0};
+}
+
 Vec3 stokes_velocity(const StokesShearFlow& f, const Vec3& x) {
-  // Superposition (§5): uniform U = -u_s e_x, strain E = (gamma/2)(e_x e_z +
-  // e_z e_x), rotation Omega = (0, gamma/2, 0); each term vanishes on r = a.
-  const double a = f.radius, g = f.shear_rate;
-  const double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-  const double r = std::sqrt(r2);
-  const Vec3 U = {-f.slip_velocity, 0.0, 0.0};
-  const double Ux = U[0] * x[0];
-  const Vec3 Ex = {0.5 * g * x[2], 0.0, 0.5 * g * x[0]};
-  const double xEx = g * x[0] * x[2];
-  const double Oy = 0.5 * g;
-  const Vec3 Oxx = {Oy * x[2], 0.0, -Oy * x[0]};
-  const double ar = a / r, ar3 = ar * ar * ar, ar5 = ar3 * ar * ar;
-  const double cu = 1.0 - 0.75 * ar - 0.25 * ar3;
-  const double cux = 0.75 * (ar - ar3) / r2;  // 3a/4r^3 - 3a^3/4r^5
-  const double ce = 1.0 - ar5;
-  const double cex = 2.5 * (ar3 - ar5) / r2;
-  const double co = 1.0 - ar3;
-  Vec3 u{};
-  for (int i = 0; i < 3; ++i) {
-    u[i] = U[i] * cu - x[i] * Ux * cux + Ex[i] * ce - x[i] * xEx * cex + Oxx[i] * co;
-  }
-  return u;
+  const Vec3 far = shear_flow_velocity(f, x), d = stokes_disturbance_velocity(f, x);
+  return {far[0] + d[0], far[1] + d[1], far[2] + d[2]};
+}
+
+Vec3 free_slip_disturbance_velocity(const StokesShearFlow& f, const Vec3& x) {
+  const double a = f.radius, U = -f.slip_velocity;
+  const double r = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), r3 = r * r * r;
+  const double Ux = U * x[0];
+  return {-(a / 2.0) * (U / r + x[0] * Ux / r3), -(a / 2.0) * (x[1] * Ux / r3), -(a / 2.0) * (x[2] * Ux / r3)};
+}
+
+double free_slip_drag(const StokesShearFlow& f) {
+  return -4.0 * kPi * f.viscosity * f.radius * f.slip_velocity;
 }
 
 double stokes_pressure(const StokesShearFlow& f, const Vec3& x) {
@@ -127,7 +146,7 @@ SurfaceStress surface_stress(const StokesShearFlow& f, const Vec3& n_in) {
   const double mu = f.viscosity, g = f.shear_rate, a = f.radius, us = f.slip_velocity;
   SurfaceStress s;
   s.pressure = P0 + A * n[0] - B * n[0] * n[2];
-  // t = -P0 n + mu[(-3 u_s/2a + 4 gamma n_z) e_x + gamma n_x e_z]   (§5)
+  // t = -P0 n + mu[(-3 u_s/2a + 4 gamma n_z) e_x + gamma n_x e_z]
   s.traction = {-P0 * n[0] + mu * (-1.5 * us / a + 4.0 * g * n[2]), -P0 * n[1],
                 -P0 * n[2] + mu * g * n[0]};
   s.normal_stress = s.traction[0] * n[0] + s.traction[1] * n[1] + s.traction[2] * n[2];

@@ -1,7 +1,8 @@
-// Stokes sphere in shear (physics-methods §5): the closed-form field is
-// checked against the Stokes equations by finite differences, the surface
-// traction against sigma.n computed from that field, and the integrals by
-// quadrature against the closed forms and the §5 table.
+// Stokes sphere in shear (docs/theory.md, "theory/stokes_sphere.hpp"): the
+// closed-form field is checked against the Stokes equations by finite
+// differences, the surface traction against sigma.n computed from that
+// field, and the integrals by quadrature against the closed forms and the
+// tabulated values of docs/theory.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +16,7 @@ using gt::Vec3;
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-// Base case of §5: mu = 77.72 Pa s, a = 7.5 mm, gamma = 5 1/s, P0 = 1000 Pa.
+// Base case: mu = 77.72 Pa s, a = 7.5 mm, gamma = 5 1/s, P0 = 1000 Pa.
 gt::StokesShearFlow base(double us) {
   gt::StokesShearFlow f;
   f.viscosity = 77.72;
@@ -26,19 +27,24 @@ gt::StokesShearFlow base(double us) {
   return f;
 }
 
-// Velocity gradient G[i][j] = d u_i / d x_j by 4th-order central differences.
-std::array<Vec3, 3> grad_u(const gt::StokesShearFlow& f, const Vec3& x, double h) {
+// Velocity gradient G[i][j] = d u_i / d x_j of the field u(x) by 4th-order
+// central differences.
+template <class Field>
+std::array<Vec3, 3> gradient(Field&& u, const Vec3& x, double h) {
   std::array<Vec3, 3> G{};
   for (int j = 0; j < 3; ++j) {
     auto at = [&](double s) {
       Vec3 y = x;
       y[j] += s;
-      return gt::stokes_velocity(f, y);
+      return u(y);
     };
     const Vec3 p1 = at(h), m1 = at(-h), p2 = at(2 * h), m2 = at(-2 * h);
     for (int i = 0; i < 3; ++i) G[i][j] = (8 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12 * h);
   }
   return G;
+}
+std::array<Vec3, 3> grad_u(const gt::StokesShearFlow& f, const Vec3& x, double h) {
+  return gradient([&](const Vec3& y) { return gt::stokes_velocity(f, y); }, x, h);
 }
 
 Vec3 normal(double theta, double phi) {
@@ -65,6 +71,62 @@ TEST(StokesField, BoundaryConditions) {
       EXPECT_NEAR(U[2], 0.0, tol);
       EXPECT_NEAR(gt::stokes_pressure(f, X), f.pressure, 1e-4);  // decays as r^-2
     }
+}
+
+// The disturbance alone: u' = -u_inf on r = a (what the fluid solver
+// imposes as outer boundary data), u = u_inf + u', and far away the
+// Stokeslet whose strength is the drag, u'_x = -F_x / (4 pi eta r) on the x
+// axis.
+TEST(StokesField, DisturbanceCancelsTheFarFieldOnTheWall) {
+  const auto f = base(0.2);
+  for (double th : {0.3, 1.1, 2.0})
+    for (double ph : {0.2, 1.9, 4.0}) {
+      const Vec3 n = normal(th, ph);
+      const Vec3 x = {f.radius * n[0], f.radius * n[1], f.radius * n[2]};
+      const Vec3 d = gt::stokes_disturbance_velocity(f, x);
+      const Vec3 far = gt::shear_flow_velocity(f, x);
+      EXPECT_NEAR(far[0], f.shear_rate * x[2] - f.slip_velocity, 1e-15);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(d[i], -far[i], 1e-14) << i;
+      const Vec3 y = {1.7 * x[0], 1.7 * x[1], 1.7 * x[2]};
+      const Vec3 u = gt::stokes_velocity(f, y), dy = gt::stokes_disturbance_velocity(f, y),
+                 fy = gt::shear_flow_velocity(f, y);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(u[i], fy[i] + dy[i], 1e-15) << i;
+    }
+  const double R = 1e4 * f.radius;
+  const Vec3 far = gt::stokes_disturbance_velocity(f, {R, 0.0, 0.0});
+  EXPECT_NEAR(far[0] / (-gt::stokes_drag(f) / (4.0 * kPi * f.viscosity * R)), 1.0, 1e-6);
+}
+
+// Free-slip sphere in uniform flow (gamma0 = 0): no flux through r = a, no
+// tangential stress on it, div u = 0, and far away the Stokeslet of the
+// drag -4 pi eta a u_s.
+TEST(StokesField, FreeSlipDisturbance) {
+  auto f = base(0.2);
+  f.shear_rate = 0.0;
+  const double a = f.radius, us = f.slip_velocity;
+  auto u = [&](const Vec3& x) {
+    const Vec3 d = gt::free_slip_disturbance_velocity(f, x);
+    return Vec3{-us + d[0], d[1], d[2]};
+  };
+  for (double th : {0.3, 1.1, 2.0, 2.9})
+    for (double ph : {0.2, 1.9, 4.0}) {
+      const Vec3 n = normal(th, ph);
+      const Vec3 x = {a * n[0], a * n[1], a * n[2]};
+      const Vec3 uw = u(x);
+      EXPECT_NEAR(uw[0] * n[0] + uw[1] * n[1] + uw[2] * n[2], 0.0, 1e-15);
+      const auto G = gradient(u, x, 1e-4 * a);
+      EXPECT_NEAR(G[0][0] + G[1][1] + G[2][2], 0.0, 1e-8 * us / a);
+      // Viscous traction 2 eta E.n, tangential part.
+      Vec3 t{};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) t[i] += f.viscosity * (G[i][j] + G[j][i]) * n[j];
+      const double tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i] - tn * n[i], 0.0, 1e-6 * f.viscosity * us / a) << i;
+    }
+  EXPECT_NEAR(gt::free_slip_drag(f), 2.0 / 3.0 * gt::stokes_drag(f), 1e-15);
+  const double R = 1e4 * a;
+  const Vec3 far = gt::free_slip_disturbance_velocity(f, {R, 0.0, 0.0});
+  EXPECT_NEAR(far[0] / (-gt::free_slip_drag(f) / (4.0 * kPi * f.viscosity * R)), 1.0, 1e-12);
 }
 
 // div u = 0 and mu lap u = grad p at points in the fluid.
@@ -94,7 +156,7 @@ TEST(StokesField, SatisfiesStokesEquations) {
   }
 }
 
-// The §5 surface formulas agree with sigma.n = (-p I + mu (G + G^T)).n
+// The surface formulas agree with sigma.n = (-p I + mu (G + G^T)).n
 // evaluated from the field, and the split normal/shear is consistent.
 TEST(StokesSurface, TractionMatchesFieldStress) {
   for (double us : {0.0, 0.1, 0.5}) {
@@ -128,7 +190,7 @@ TEST(StokesSurface, TractionMatchesFieldStress) {
   }
 }
 
-// Drag, lift, torque by quadrature vs the closed forms (§5, §7).
+// Drag, lift, torque by quadrature vs the closed forms.
 TEST(StokesIntegrals, ForceAndTorque) {
   const auto f = base(0.3);
   const auto ft = gt::integrate_traction(f);
@@ -138,7 +200,7 @@ TEST(StokesIntegrals, ForceAndTorque) {
   EXPECT_NEAR(ft.force[1], 0.0, 1e-10);
   EXPECT_NEAR(ft.force[2], 0.0, 1e-10);  // no Stokes lift
   EXPECT_NEAR(ft.torque[1], gt::stokes_torque(f), 1e-12);
-  EXPECT_NEAR(gt::stokes_torque(f), 2.060e-3, 5e-7);  // §5 base case
+  EXPECT_NEAR(gt::stokes_torque(f), 2.060e-3, 5e-7);  // base case
   EXPECT_NEAR(ft.torque[0], 0.0, 1e-12);
   EXPECT_NEAR(ft.torque[2], 0.0, 1e-12);
   // Pressure share of the drag: one third.
@@ -149,7 +211,7 @@ TEST(StokesIntegrals, ForceAndTorque) {
 }
 
 // Camassa's blocking slip: wall shear at the top point changes sign at
-// u_s = 4 gamma d_i / 3, i.e. u*_s = 4R/(3(R+1)) = 1 for R = 3 (§5, §7).
+// u_s = 4 gamma d_i / 3, i.e. u*_s = 4R/(3(R+1)) = 1 for R = 3.
 TEST(StokesIntegrals, BlockingTransition) {
   const double di = 0.015;
   const double ub = gt::blocking_slip_velocity(5.0, di);
@@ -167,7 +229,7 @@ TEST(StokesIntegrals, BlockingTransition) {
 }
 
 // Leading hemisphere: pi mu gamma a^2 = 0.0687 N at every u_s, split into
-// pressure +5/4 and shear -1/4 (§5).
+// pressure +5/4 and shear -1/4.
 TEST(StokesIntegrals, LeadingHemisphereLift) {
   for (double us : {0.0, 0.1, 0.5, 2.0}) {
     const auto f = base(us);
@@ -202,7 +264,7 @@ TEST(StokesIntegrals, PositivePressureLiftAntisymmetric) {
   }
 }
 
-// §5 table of F_(P>0, tau=0) for the base case; u*_s = u_s / 0.1 m/s.
+// Table of F_(P>0, tau=0) for the base case (docs/theory.md); u*_s = u_s / 0.1 m/s.
 TEST(StokesIntegrals, PositivePressureLiftTable) {
   const double ustar[] = {0.0, 0.5, 1.0, 2.0, 3.0, 5.0};
   const double F[] = {0.0, 0.0098, 0.0313, 0.0654, 0.0772, 0.0829};
@@ -219,7 +281,7 @@ TEST(StokesIntegrals, PositivePressureLiftTable) {
 }
 
 // With P0 so large that P > 0 everywhere, the modification is the plain
-// pressure lift, which is zero (§5: F_z = 0).
+// pressure lift, which is zero (F_z = 0).
 TEST(StokesIntegrals, PositivePressureLiftHighP0) {
   auto f = base(0.3);
   f.pressure = 1e6;
@@ -227,10 +289,10 @@ TEST(StokesIntegrals, PositivePressureLiftHighP0) {
 }
 
 // Minimum surface pressure: 28.5 Pa at u_s = 0, -1192 Pa at u*_s = 1,
-// -6999 Pa at u*_s = 5 (§5). An independent grid scan + pattern search of
-// P0 + A n_x - B n_x n_z over (theta, phi) gives 28.500, -1191.46606 and
-// -6998.68192 Pa, so the §5 values are rounded outwards by up to 0.53 Pa:
-// tolerance 0.6 Pa against §5, 1e-4 Pa against the search.
+// -6999 Pa at u*_s = 5 (docs/theory.md, rounded outwards by up to 0.53 Pa).
+// An independent grid scan + pattern search of P0 + A n_x - B n_x n_z over
+// (theta, phi) gives 28.500, -1191.46606 and -6998.68192 Pa: tolerance
+// 0.6 Pa against the rounded values, 1e-4 Pa against the search.
 TEST(StokesSurface, MinimumPressure) {
   EXPECT_NEAR(gt::min_surface_pressure(base(0.0)), 28.5, 1e-9);
   EXPECT_NEAR(gt::min_surface_pressure(base(0.1)), -1192.0, 0.6);
