@@ -1,6 +1,6 @@
 // `granlift fluid CASE --slip LIST [--wall no-slip|free-slip]
 //  [--grid coarse|medium|fine | --grid-size NRxNTxNP] [--outer-radius A]
-//  [--far-field limited|upwind|central] [--outer-condition zero|outflow] --out DIR`:
+//  [--far-field limited|central] [--outer-condition zero|outflow] --out DIR`:
 // steady Navier-Stokes flow past the fixed, non-rotating intruder in the
 // Newtonian analogue of a case (paper Sec. 3.4): d_i = R d, I = gamma0 d /
 // sqrt(P0/rho), eta = mu(I) P0 / gamma0, rho_f = rho phi.
@@ -8,6 +8,7 @@
 // DIR/fluid_field_<u>.csv (y = 0 plane). Progress on stderr. Exit 2 for a bad
 // command line or case (the message names the flag or key).
 #ifdef GRANLIFT_HAVE_FLUID  // built only with the fluid part (GRANLIFT_FLUID)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -31,6 +33,10 @@
 namespace granlift::cli {
 namespace {
 
+// The solver's own defaults (its settings; the flow fields are set from the
+// case below).
+const fluid::Problem kSolverDefaults(theory::FluidAnalogue{}, 0.0);
+
 struct FluidOptions {
   std::string case_path;
   std::string slip_list;
@@ -39,10 +45,10 @@ struct FluidOptions {
   std::string grid = "coarse";
   std::string grid_size;  // "NRxNTxNP", overrides grid
   std::string far_field = "limited";
-  double outer_radius = 200.0;
+  double outer_radius = kSolverDefaults.outer_radius;
   std::string outer_condition = "zero";
   double packing_fraction = theory::kDefaultPackingFraction;
-  double memory_limit_gb = 12.0;
+  double memory_limit_gb = kSolverDefaults.memory_limit / 1e9;
   std::string out;
 };
 
@@ -107,22 +113,23 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
                   "explicit cells NRxNTxNP (r, theta over the half, phi), overriding --grid")
       ->excludes("--grid");
   cmd->add_option("--far-field", opt->far_field,
-                  "far-field advection: limited (default; hybrid, artificial viscosity where the cell "
-                  "Peclet number exceeds 2, at most 2 eta), upwind (the same without the limit; its "
-                  "lift grows with --outer-radius) or central")
-      ->check(CLI::IsMember({"limited", "upwind", "central"}));
+                  fmt::format("far-field advection: limited (default; hybrid, artificial viscosity where the "
+                              "cell Peclet number exceeds 2, at most {:g} eta) or central",
+                              kSolverDefaults.upwind_limit))
+      ->check(CLI::IsMember({"limited", "central"}));
   cmd->add_option("--outer-radius", opt->outer_radius,
-                  "outer boundary radius in intruder radii a (default 200), > 2")
+                  fmt::format("outer boundary radius in intruder radii a (default {:g}), > 2", opt->outer_radius))
       ->check(CLI::Range(2.0 + 1e-9, 1e6));
   cmd->add_option("--outer-condition", opt->outer_condition,
                   "condition on r = R_out: zero (default; u' = 0) or outflow (u' = 0 where the far "
                   "field enters, zero vorticity and head where it leaves)")
       ->check(CLI::IsMember({"zero", "outflow"}));
   cmd->add_option("--packing-fraction", opt->packing_fraction,
-                  "phi giving rho_f = rho phi (default 0.58), in (0, 1]")
+                  fmt::format("phi giving rho_f = rho phi (default {:g}), in (0, 1]", opt->packing_fraction))
       ->check(CLI::Range(1e-9, 1.0));
   cmd->add_option("--memory-limit", opt->memory_limit_gb,
-                  "refuse grids whose estimated memory exceeds this many GB (default 12)")
+                  fmt::format("refuse grids whose estimated memory exceeds this many GB (default {:g})",
+                              opt->memory_limit_gb))
       ->check(CLI::Range(1e-3, 1e6));
   cmd->add_option("--out", opt->out, "output directory (created if missing)")->required();
   cmd->callback([opt, &ctx]() {
@@ -143,19 +150,13 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
     const double uscale = theory::slip_velocity_scale(gamma0, di, d);
     std::filesystem::create_directories(opt->out);
 
-    fluid::Problem base;
-    base.radius = f.radius;
-    base.density = f.density;
-    base.viscosity = f.viscosity;
-    base.shear_rate = gamma0;
-    base.pressure = P0;
+    fluid::Problem base(f, 0.0);
     base.wall = opt->wall == "free-slip" ? fluid::Wall::FreeSlip : fluid::Wall::NoSlip;
     base.grid = opt->grid == "fine"     ? fluid::GridLevel::Fine
                 : opt->grid == "medium" ? fluid::GridLevel::Medium
                                         : fluid::GridLevel::Coarse;
     base.grid_size = explicit_grid;
-    base.upwind = opt->far_field != "central";
-    base.upwind_limit = opt->far_field == "limited" ? 2.0 : 0.0;
+    base.upwind = opt->far_field == "limited";
     base.outer_radius = opt->outer_radius;
     if (opt->outer_condition == "outflow") base.outer = fluid::OuterBoundary::Outflow;
     base.memory_limit = opt->memory_limit_gb * 1e9;

@@ -10,6 +10,10 @@
 // rotational form rho (omega x u) with the Bernoulli head in the pressure.
 // The linear Oseen-type operator is factorised once (UMFPACK); the small
 // term rho omega' x u' is iterated by defect correction.
+//
+// Files: grid (grid.*), stencils and assembly (discretisation.*), sparse LU
+// (sparse_lu.*), the solve loop (solve.cpp), forces, surface map, plane
+// field and their CSV files (post_processing.*), Problem checks (problem.cpp).
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -17,18 +21,19 @@
 #include <string_view>
 #include <vector>
 
+#include "theory/fluid_lift.hpp"
+
 namespace granlift::fluid {
 
 enum class Wall { NoSlip, FreeSlip };
 enum class GridLevel { Coarse, Medium, Fine };
-// Outer boundary at r = R_out: u' = 0, or the exact Stokes disturbance
-// (physics-methods Sec. 5; only meaningful for rho_f = 0 checks, where it
-// removes the domain-size error so that only discretisation error remains),
+// Outer boundary at r = R_out: u' = 0; or the exact Stokes disturbance
+// (theory/stokes_sphere.hpp; only meaningful for rho_f = 0 checks, where it
+// removes the domain-size error so that only discretisation error remains);
 // or Outflow: u' = 0 only where u_inf flows in (u_inf . e_r <= 0) and the
 // natural condition of the curl-curl form, n x omega' = 0 and head Pi = 0,
 // where it flows out (docs/fluid.md, "Outer condition").
 enum class OuterBoundary { Zero, Stokes, Outflow };
-enum class Ordering { Amd, Metis };
 
 // Cells of the half-domain grid: n_r radial (logarithmic), n_theta polar over
 // [0, pi/2] (uniform), n_phi azimuthal over [0, 2 pi) (uniform, multiple of 4).
@@ -39,14 +44,19 @@ struct GridSize {
 };
 
 struct Problem {
-  double radius = 0.0075;       // a, m
-  double density = 1450.0;      // rho_f, kg/m3 (0 = Stokes flow)
-  double viscosity = 77.72;     // eta, Pa s
-  double shear_rate = 5.0;      // gamma0, 1/s
-  double slip_velocity = 0.1;   // u_s, m/s (far field is gamma0 z - u_s)
-  double pressure = 1000.0;     // P0, Pa: far-field mean pressure
+  // The flow of a fluid analogue (theory::granular_fluid_analogue for a
+  // case: rho_f = rho phi, eta = mu(I) P0/gamma0, a = d_i/2) at slip u_s.
+  Problem(const theory::FluidAnalogue& fluid, double slip_velocity);
+
+  double radius;         // a, m
+  double density;        // rho_f, kg/m3 (0 = Stokes flow)
+  double viscosity;      // eta, Pa s
+  double shear_rate;     // gamma0, 1/s
+  double slip_velocity;  // u_s, m/s (far field is gamma0 z - u_s)
+  double pressure;       // P0, Pa: far-field mean pressure
+
   Wall wall = Wall::NoSlip;
-  GridLevel grid = GridLevel::Medium;
+  GridLevel grid = GridLevel::Coarse;
   std::optional<GridSize> grid_size;  // overrides `grid` when set
   double outer_radius = 200.0;        // R_out / a
   // Radial stretching: first cells wall_stretch times the mean d(ln r),
@@ -55,16 +65,15 @@ struct Problem {
   OuterBoundary outer = OuterBoundary::Zero;
   // Hybrid upwinding: where the cell Peclet number rho |u_inf| h / eta
   // exceeds 2 the viscosity is raised to rho |u_inf| h / 2 (far field only),
-  // but to at most upwind_limit * eta (0 = no limit). Unlimited, the added
-  // viscosity grows like r^2 and makes the far field self-similar, which adds
-  // a spurious lift growing like ln R_out (docs/fluid.md, "Which it is").
+  // but to at most upwind_limit * eta (>= 1). Without the limit the added
+  // viscosity would grow like r^2 and add a spurious lift growing like
+  // ln R_out (docs/fluid.md, "Far field"). upwind = false: central.
   bool upwind = true;
   double upwind_limit = 2.0;
   bool nonlinear = true;        // iterate rho omega' x u' (else Oseen-linear)
   int max_iterations = 60;
   double tolerance = 1e-10;     // relative change of the solution, max norm
   double memory_limit = 12e9;   // bytes; solve() refuses larger estimates
-  Ordering ordering = Ordering::Amd;  // fill-reducing ordering for the LU
   double field_half_width = 10.0;  // y = 0 sampling window |x|,|z| <= this * a
   int field_points = 81;           // per direction
 };
@@ -127,13 +136,6 @@ Estimate estimate(const Problem& p);
 // Full solve. Throws FluidError (bad problem, memory estimate over limit,
 // singular matrix, no convergence).
 Result solve(const Problem& p, const Progress& progress = {});
-
-// Exact Stokes solution (physics-methods Sec. 5): the disturbance velocity
-// u - u_inf and pressure p - P0 at Cartesian point (x, y, z), no-slip sphere.
-struct StokesValue {
-  double u = 0, v = 0, w = 0, p = 0;
-};
-StokesValue stokes_disturbance(const Problem& p, double x, double y, double z);
 
 // CSV writers used by `granlift fluid` (columns documented in docs/fluid.md).
 void write_surface_csv(const std::string& path, const std::vector<SurfaceCell>& s);

@@ -57,6 +57,7 @@ TEST(FluidCli, BadArgumentsExitTwoNamingTheFlag) {
                         Case{"--slip 0.1 --grid-size 10x8x30 --out " + o, "--grid-size"},
                         Case{"--slip 0.1 --grid-size 10x8 --out " + o, "--grid-size"},
                         Case{"--slip 0.1 --far-field sideways --out " + o, "--far-field"},
+                        Case{"--slip 0.1 --far-field upwind --out " + o, "--far-field"},
                         Case{"--slip 0.1 --outer-condition open --out " + o, "--outer-condition"},
                         Case{"--slip 0.1", "--out"}}) {
     const CliRun r = run_cli("fluid " + c + " " + k.args);

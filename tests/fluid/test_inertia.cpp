@@ -1,32 +1,38 @@
 // Finite-Reynolds-number checks (rho_f > 0, u' = 0 on the outer boundary):
 // symmetries of the lift, the Oseen drag increase, and the Saffman-type lift
-// of the base case against the Shi-Rzehak values tabulated in
-// physics-methods Sec. 4 (not recomputed here).
+// of the base case against the Shi & Rzehak correlation (paper eq. C.2,
+// theory::shi_rzehak_lift).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "fluid/fluid.hpp"
+#include "theory/fluid_lift.hpp"
+#include "theory/stokes_sphere.hpp"
 
 namespace gf = granlift::fluid;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-// Base case (paper Sec. 3.4): d_i = 1.5 cm, rho_f = 1450, eta = 77.72,
-// gamma0 = 5, P0 = 1000, domain 200 a; a small test grid (40 x 6 x 24,
-// ~10 s per solve) unless a level is given.
+// Base case (paper Sec. 3.4, with the paper's rounded eta): d_i = 1.5 cm,
+// rho_f = 1450, eta = 77.72, gamma0 = 5, P0 = 1000, domain 200 a; a small
+// test grid (40 x 6 x 24, ~10 s per solve) unless a level is given.
+granlift::theory::FluidAnalogue base_fluid() {
+  granlift::theory::FluidAnalogue f;
+  f.radius = 0.0075;
+  f.density = 1450.0;
+  f.viscosity = 77.72;
+  f.shear_rate = 5.0;
+  f.pressure = 1000.0;
+  return f;
+}
 gf::Problem base_case(double us, int n_theta = 6, double outer = 200.0) {
-  gf::Problem p;
-  p.radius = 0.0075;
-  p.density = 1450.0;
-  p.viscosity = 77.72;
-  p.shear_rate = 5.0;
-  p.slip_velocity = us;
-  p.pressure = 1000.0;
+  gf::Problem p(base_fluid(), us);
   p.outer_radius = outer;
   if (n_theta > 0) {
     const double dth = 0.5 * kPi / n_theta;
@@ -51,8 +57,8 @@ TEST(FluidInertia, LiftIsOddInSlipAndMatchesShiRzehak) {
   // u_s -> -u_s, so the antisymmetry holds to round-off.
   EXPECT_NEAR(rp.lift, -rm.lift, 1e-9 * std::abs(rp.lift));
   EXPECT_NEAR(rp.drag, -rm.drag, 1e-9 * std::abs(rp.drag));
-  // Shi & Rzehak (paper eq. C.2/C.3), physics-methods Sec. 4: -0.0496 N.
-  const double shi = -0.0496;
+  // Shi & Rzehak (paper eq. C.2/C.3): -0.0496 N.
+  const double shi = granlift::theory::shi_rzehak_lift(base_fluid(), 0.2);
   EXPECT_LT(std::abs(rp.lift - shi) / std::abs(shi), 0.10);
   EXPECT_LT(rp.lift, 0.0);  // towards the streamlines moving against the slip
 }
@@ -73,7 +79,8 @@ TEST(FluidInertia, OseenDragIncrease) {
   // with the exact Stokes disturbance on the outer boundary (so that the
   // container effect of the zero-velocity boundary, +9a/4R, drops out), and
   // the domain is 1000 a = 50 Oseen lengths 2a/Re_p.
-  const double Re = 0.1, d = 0.015, eta = 77.72, rho = 1450.0;
+  const granlift::theory::FluidAnalogue f = base_fluid();
+  const double Re = 0.1, d = 2.0 * f.radius, eta = f.viscosity, rho = f.density;
   const double u = Re * eta / (rho * d);
   gf::Problem pr = base_case(u, 6, 1000.0);
   pr.shear_rate = 0.0;
@@ -82,8 +89,9 @@ TEST(FluidInertia, OseenDragIncrease) {
   p0.outer = gf::OuterBoundary::Stokes;
   const gf::Result r = gf::solve(pr), r0 = gf::solve(p0);
   const double inc = r.drag / r0.drag - 1.0, oseen = 3.0 * Re / 16.0;
+  const granlift::theory::StokesShearFlow stokes{eta, f.radius, 0.0, u, f.pressure};
   std::printf("Re_p = %.2f: drag %.6g vs Stokes %.6g (exact %.6g), increase %.4f, Oseen %.4f\n", Re, r.drag,
-              r0.drag, -6.0 * kPi * eta * 0.0075 * u, inc, oseen);
+              r0.drag, granlift::theory::stokes_drag(stokes), inc, oseen);
   EXPECT_LT(std::abs(inc - oseen) / oseen, 0.10);
 }
 
@@ -102,31 +110,28 @@ TEST(FluidInertia, FieldIsSampledOnTheSymmetryPlane) {
 }
 
 TEST(FluidInertia, LiftDoesNotGrowWithOuterRadius) {
-  // Regression guard for the far-field upwinding (docs/fluid.md, "Which it
-  // is"). With the artificial viscosity unlimited (upwind_limit = 0) it grows
-  // like r^2, the far field loses its inertial screening and the lift grows
-  // like ln R_out: at u_s = 0.5 on this grid 800a -> 1600a gave +18 %
-  // (-0.1336 -> -0.1580 N, and 200a -> 800a +34 %). Limited to 2 eta the
-  // lift is domain-independent there: -0.106286 -> -0.106089 N (-0.2 %).
+  // Guards the limit on the far-field artificial viscosity (docs/fluid.md,
+  // "Far field"): unlimited, it grows like r^2, the far field loses its
+  // inertial screening and the lift grows like ln R_out (+18 % from 800a to
+  // 1600a at u_s = 0.5 on this grid). Limited to 2 eta the lift is
+  // domain-independent there (-0.2 %).
   const gf::Result r8 = gf::solve(base_case(0.5, 6, 800.0));
   const gf::Result r16 = gf::solve(base_case(0.5, 6, 1600.0));
   std::printf("u_s = 0.5: F_L(800a) = %.6g N, F_L(1600a) = %.6g N (%+.2f %%), %.1f + %.1f s\n", r8.lift,
               r16.lift, 100.0 * (r16.lift / r8.lift - 1.0), r8.seconds, r16.seconds);
   EXPECT_LT(std::abs(r16.lift / r8.lift - 1.0), 0.03);
   EXPECT_LT(std::abs(r16.drag / r8.drag - 1.0), 0.01);
-  // Shi & Rzehak at u_s = 0.5 (physics-methods Sec. 4): -0.0978 N; the
-  // large-domain value of this grid is 8.5 % above it.
-  EXPECT_LT(std::abs(r16.lift / -0.0978 - 1.0), 0.15);
+  // Shi & Rzehak at u_s = 0.5: -0.0978 N; the large-domain value of this
+  // grid is 8.5 % above it.
+  EXPECT_LT(std::abs(r16.lift / granlift::theory::shi_rzehak_lift(base_fluid(), 0.5) - 1.0), 0.15);
 }
 
 TEST(FluidInertia, OutflowConditionIsOddAndCloseToZeroCondition) {
-  // The outer condition is not what makes the lift depend on R_out
-  // (docs/fluid.md, "Which it is"): with u' = 0 only on the inflow part of
-  // r = R_out and n x omega' = 0, Pi = 0 on the outflow part the lift at
-  // 200a moves by +2.0 % (40 x 6 x 24, u_s = 0.05), while with the unlimited
-  // upwinding 200a -> 400a moved it by +11 % with either condition. The
-  // inflow/outflow pattern follows u_inf, so the rotation by pi about y still
-  // maps u_s onto -u_s.
+  // With u' = 0 only on the inflow part of r = R_out and n x omega' = 0,
+  // Pi = 0 on the outflow part the lift at 200a moves by +2.0 % (40 x 6 x 24,
+  // u_s = 0.05; docs/fluid.md, "Outer condition"). The inflow/outflow
+  // pattern follows u_inf, so the rotation by pi about y still maps u_s onto
+  // -u_s.
   gf::Problem p = base_case(0.05);
   gf::Problem q = p;
   q.outer = gf::OuterBoundary::Outflow;
@@ -143,14 +148,13 @@ TEST(FluidInertia, OutflowConditionIsOddAndCloseToZeroCondition) {
 // ---- opt-in long validations (GRANLIFT_LONG_TESTS=1): production grids.
 TEST(FluidLong, CoarseLevelMatchesShiRzehak) {
   if (!long_tests()) GTEST_SKIP() << "set GRANLIFT_LONG_TESTS=1";
-  const double us[] = {0.05, 0.1, 0.2, 0.3, 0.5};
-  const double shi[] = {-0.0130, -0.0257, -0.0496, -0.0704, -0.0978};
-  for (int q = 0; q < 5; ++q) {
-    gf::Problem p = base_case(us[q], 0);
+  for (const double us : {0.05, 0.1, 0.2, 0.3, 0.5}) {
+    gf::Problem p = base_case(us, 0);
     p.grid = gf::GridLevel::Coarse;
     const gf::Result r = gf::solve(p);
-    std::printf("u_s %.2f: F_L %.5g (Shi %.4g, %+.1f%%) %.0f s\n", us[q], r.lift, shi[q],
-                100.0 * (r.lift / shi[q] - 1.0), r.seconds);
-    EXPECT_LT(std::abs(r.lift / shi[q] - 1.0), 0.05);
+    const double shi = granlift::theory::shi_rzehak_lift(base_fluid(), us);
+    std::printf("u_s %.2f: F_L %.5g (Shi %.4g, %+.1f%%) %.0f s\n", us, r.lift, shi,
+                100.0 * (r.lift / shi - 1.0), r.seconds);
+    EXPECT_LT(std::abs(r.lift / shi - 1.0), 0.05);
   }
 }

@@ -1,32 +1,36 @@
 // Exact-Stokes checks (rho_f = 0) of the spherical-grid solver against the
-// closed forms of physics-methods Sec. 5, which the solver does not use
-// except as outer boundary data: F_x = -6 pi eta a u_s, T_y = 4 pi eta a^3
-// gamma0, F_z = 0, surface P = P0 + (3 eta u_s / 2a) n_x - 5 eta gamma0 n_x n_z,
-// leading-hemisphere lift pi eta gamma0 a^2, free-slip drag -4 pi eta a u_s.
-// The exact disturbance is imposed at R_out = 3a so that only the
+// closed forms of theory/stokes_sphere.hpp, which the solver uses only as
+// outer boundary data: drag, torque, zero lift, surface pressure and wall
+// shear, leading-hemisphere and (P>0, tau=0) lifts, free-slip drag. The
+// exact disturbance is imposed at R_out = 3a so that only the
 // discretisation error is measured (the domain is tested in test_inertia).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "fluid/fluid.hpp"
+#include "theory/stokes_sphere.hpp"
 
 namespace gf = granlift::fluid;
+namespace gt = granlift::theory;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-// Base case of the paper (Sec. 3.4): a = 7.5 mm, eta = 77.72 Pa s, gamma0 = 5.
+// Base case of the paper (Sec. 3.4, with the paper's rounded eta):
+// a = 7.5 mm, eta = 77.72 Pa s, gamma0 = 5, P0 = 1000 Pa; rho_f = 0.
 gf::Problem stokes_case(int n_theta, double us = 0.2) {
-  gf::Problem p;
-  p.radius = 0.0075;
-  p.viscosity = 77.72;
+  gt::FluidAnalogue f;
+  f.radius = 0.0075;
+  f.viscosity = 77.72;
+  f.density = 1450.0;
+  f.shear_rate = 5.0;
+  f.pressure = 1000.0;
+  gf::Problem p(f, us);
   p.density = 0.0;
-  p.shear_rate = 5.0;
-  p.slip_velocity = us;
-  p.pressure = 1000.0;
   p.outer_radius = 3.0;
   p.outer = gf::OuterBoundary::Stokes;
   // 1.5 n_theta radial cells over [a, 3a] (two per d(theta) in ln r, as the
@@ -37,6 +41,9 @@ gf::Problem stokes_case(int n_theta, double us = 0.2) {
   return p;
 }
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+gt::StokesShearFlow theory_flow(const gf::Problem& p) {
+  return {p.viscosity, p.radius, p.shear_rate, p.slip_velocity, p.pressure};
+}
 
 // Surface-pressure error: max |P - P_exact| over the surface cells relative
 // to max |P_exact - P0|, and the area-weighted RMS error relative to the RMS
@@ -46,23 +53,20 @@ struct Errors {
   double p_max = 0, p_rms = 0, shear_rms = 0;
 };
 Errors surface_errors(const gf::Problem& p, const gf::Result& r) {
-  const double a = p.radius, mu = p.viscosity, g = p.shear_rate, us = p.slip_velocity;
+  const gt::StokesShearFlow flow = theory_flow(p);
   double emax = 0, pmax = 0, e2 = 0, p2 = 0, s2 = 0, t2 = 0;
   for (const auto& c : r.surface) {
-    const double dP = 1.5 * mu * us / a * c.nx - 5.0 * mu * g * c.nx * c.nz;
+    const double dP = gt::surface_stress(flow, {c.nx, c.ny, c.nz}).pressure - p.pressure;
     const double e = c.pressure - (p.pressure + dP);
     emax = std::max(emax, std::abs(e));
     pmax = std::max(pmax, std::abs(dP));
     e2 += e * e * c.area;
     p2 += dP * dP * c.area;
-    // Exact viscous traction t + P n = mu[(-3u_s/2a + 4 gamma n_z) e_x +
-    // gamma n_x e_z] + (P - P0) n (physics-methods Sec. 5), at the cell
-    // centre (theta, phi), where the solver evaluates the wall shear.
-    const double nx = std::sin(c.theta) * std::sin(c.phi), ny = std::cos(c.theta),
-                 nz = std::sin(c.theta) * std::cos(c.phi);
-    const double dPc = 1.5 * mu * us / a * nx - 5.0 * mu * g * nx * nz;
-    const double tx = mu * (-1.5 * us / a + 4.0 * g * nz) + dPc * nx, ty = dPc * ny,
-                 tz = mu * g * nx + dPc * nz;
+    // Exact viscous traction t + P n (the wall shear of surface_stress) at
+    // the cell centre (theta, phi), where the solver evaluates the wall shear.
+    const gt::Vec3 n{std::sin(c.theta) * std::sin(c.phi), std::cos(c.theta), std::sin(c.theta) * std::cos(c.phi)};
+    const gt::Vec3 tau = gt::surface_stress(flow, n).shear;
+    const double tx = tau[0], ty = tau[1], tz = tau[2];
     const double ex = c.shear_x - tx, ey = c.shear_y - ty, ez = c.shear_z - tz;
     s2 += (ex * ex + ey * ey + ez * ez) * c.area;
     t2 += (tx * tx + ty * ty + tz * tz) * c.area;
@@ -86,17 +90,17 @@ TEST(FluidStokes, ExactStokesChecksOnTwoGrids) {
   sh.rf = gf::solve(sh.fine);
   const gf::Problem& p = sh.fine;
   const gf::Result& rf = sh.rf;
-  const double kDrag = -6.0 * kPi * p.viscosity * p.radius * p.slip_velocity;
-  const double kTorque = 4.0 * kPi * p.viscosity * std::pow(p.radius, 3) * p.shear_rate;
-  const double kLead = kPi * p.viscosity * p.shear_rate * p.radius * p.radius;  // 0.0687 N
+  const gt::StokesShearFlow flow = theory_flow(p);
+  const double kDrag = gt::stokes_drag(flow);
+  const double kTorque = gt::stokes_torque(flow);
+  const double kLead = gt::leading_hemisphere_lift(flow);  // 0.0687 N
   {
     SCOPED_TRACE("drag within 1% of -6 pi eta a u_s, converging at second order");
     std::printf("drag %.6g -> %.6g N, exact %.6g N, rel. error %.2e -> %.2e (%.1f s, %.3f GB est.)\n",
                 sh.rc.drag, rf.drag, kDrag, rel(sh.rc.drag, kDrag), rel(rf.drag, kDrag), rf.seconds,
                 rf.estimate.memory_bytes / 1e9);
     EXPECT_LT(rel(rf.drag, kDrag), 0.01);
-    // Measured 1.96 (2026-12-14). With the earlier half-cell wall vorticity
-    // the shear drag converged to a value ~1.7 % high (order < 0 here).
+    // Measured order 1.96 (docs/fluid.md, "Verification").
     EXPECT_GT(order(rel(sh.rc.drag, kDrag), rel(rf.drag, kDrag)), 1.8);
   }
   {
@@ -116,13 +120,10 @@ TEST(FluidStokes, ExactStokesChecksOnTwoGrids) {
   {
     SCOPED_TRACE("surface pressure and wall shear within 3% and converging at second order");
     const Errors e1 = surface_errors(sh.coarse, sh.rc), e2 = surface_errors(sh.fine, sh.rf);
-    // Grids 12x8x32 -> 18x12x48 (every spacing / 1.5). Measured 2026-12-14:
-    // P rms 1.17 % -> 0.53 % (order 1.97), P max 2.05 % -> 1.49 % (0.79:
-    // the maximum sits in the pole ring, where the wedge-shaped cells are
-    // first order; docs/fluid.md), shear rms 1.91 % -> 0.88 % (1.91).
-    // Before the second-order wall vorticity the shear rms error grew under
-    // refinement (1.2 % -> 1.8 %), and the pressure maximum was compared at
-    // the cell's mid-angle instead of its area centroid (order 1.40).
+    // Grids 12x8x32 -> 18x12x48 (every spacing / 1.5): P rms 1.17 % ->
+    // 0.53 % (order 1.97), P max 2.05 % -> 1.49 % (0.79: the maximum sits in
+    // the pole ring, where the wedge-shaped cells are first order;
+    // docs/fluid.md), shear rms 1.91 % -> 0.88 % (1.91).
     std::printf("surface P error: max %.4f -> %.4f (order %.2f), rms %.4f -> %.4f (order %.2f); "
                 "wall shear rms %.4f -> %.4f (order %.2f)\n",
                 e1.p_max, e2.p_max, order(e1.p_max, e2.p_max), e1.p_rms, e2.p_rms, order(e1.p_rms, e2.p_rms),
@@ -146,9 +147,9 @@ TEST(FluidStokes, ExactStokesChecksOnTwoGrids) {
     EXPECT_LT(rel(fx, kLead), 0.01);
     EXPECT_LT(rel(f2, kLead), 0.03);
     EXPECT_GT(order(rel(f1, kLead), rel(f2, kLead)), 1.5);
-    // (P>0, tau=0) lift at u*_s = 2, P0 = 1000 Pa: 0.0654 N (physics-methods
-    // Sec. 5 table). The P > 0 region is resolved cell by cell: 5%.
-    EXPECT_LT(rel(rf.lift_positive_pressure, 0.0654), 0.05);
+    // (P>0, tau=0) lift at u*_s = 2, P0 = 1000 Pa: 0.0654 N. The P > 0
+    // region is resolved cell by cell: 5%.
+    EXPECT_LT(rel(rf.lift_positive_pressure, gt::positive_pressure_lift(flow)), 0.05);
   }
   {
     // Full sphere (mirrored half), areas sum to 4 pi a^2, sigma_z = P_z +
@@ -183,7 +184,7 @@ TEST(FluidStokesFreeSlip, DragWithinOnePercent) {
   p.shear_rate = 0.0;
   p.wall = gf::Wall::FreeSlip;
   const gf::Result r = gf::solve(p);
-  const double exact = -4.0 * kPi * p.viscosity * p.radius * p.slip_velocity;
+  const double exact = gt::free_slip_drag(theory_flow(p));
   std::printf("free-slip drag %.6g N, exact %.6g, rel. error %.2e\n", r.drag, exact, rel(r.drag, exact));
   EXPECT_LT(rel(r.drag, exact), 0.01);
 }
@@ -209,20 +210,4 @@ TEST(FluidEstimate, RejectsBadGrids) {
   p = stokes_case(6);
   p.outer_radius = 1.5;
   EXPECT_THROW(gf::grid_size(p), gf::FluidError);
-}
-
-TEST(FluidStokesExact, DisturbanceSatisfiesNoSlipAndDecays) {
-  // Oracle self-check: u' = -u_inf on r = a, u' -> 0 far away.
-  gf::Problem p = stokes_case(6);
-  for (double th : {0.3, 1.1, 2.0})
-    for (double ph : {0.2, 1.9, 4.0}) {
-      const double x = p.radius * std::sin(th) * std::sin(ph), y = p.radius * std::cos(th),
-                   z = p.radius * std::sin(th) * std::cos(ph);
-      const auto s = gf::stokes_disturbance(p, x, y, z);
-      EXPECT_NEAR(s.u, -(p.shear_rate * z - p.slip_velocity), 1e-14);
-      EXPECT_NEAR(s.v, 0.0, 1e-14);
-      EXPECT_NEAR(s.w, 0.0, 1e-14);
-    }
-  const auto far = gf::stokes_disturbance(p, 1e3, 2e3, -1e3);
-  EXPECT_LT(std::abs(far.u) + std::abs(far.w), 1e-5);
 }
