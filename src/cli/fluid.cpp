@@ -25,6 +25,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "cli/inputs.hpp"
 #include "fluid/fluid.hpp"
 #include "io/case.hpp"
 #include "theory/fluid_lift.hpp"
@@ -51,29 +52,6 @@ struct FluidOptions {
   double memory_limit_gb = kSolverDefaults.memory_limit / 1e9;
   std::string out;
 };
-
-std::vector<double> parse_slips(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t pos = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    while (pos < item.size() && (item[pos] == ' ' || item[pos] == '\t')) ++pos;
-    if (item.empty() || pos != item.size() || !std::isfinite(x))
-      throw CLI::ValidationError("--slip", "'" + item + "' is not a finite velocity (m/s) in '" + list +
-                                               "'; give comma-separated values, e.g. 0.05,0.1");
-    out.push_back(x);
-  }
-  if (out.empty() || list.back() == ',')
-    throw CLI::ValidationError("--slip", "'" + list + "' is not a comma-separated list of velocities");
-  return out;
-}
 
 // "54x8x32" -> {n_r, n_theta, n_phi}; the solver checks the values.
 fluid::GridSize parse_grid_size(const std::string& s) {
@@ -133,16 +111,12 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::Range(1e-3, 1e6));
   cmd->add_option("--out", opt->out, "output directory (created if missing)")->required();
   cmd->callback([opt, &ctx]() {
-    const std::vector<double> slips = parse_slips(opt->slip_list);
+    const std::vector<double> slips = parse_velocity_list("--slip", opt->slip_list);
     std::optional<fluid::GridSize> explicit_grid;
     if (!opt->grid_size.empty()) explicit_grid = parse_grid_size(opt->grid_size);
-    io::CaseSpec c;
-    try {
-      c = io::load_case(opt->case_path, opt->sets);
-    } catch (const io::CaseError& e) {
-      ctx.exit_code = 2;
-      throw std::runtime_error(e.what());
-    }
+    const auto loaded = load_case_or_report("fluid", opt->case_path, opt->sets, ctx);
+    if (!loaded) return;
+    const io::CaseSpec& c = *loaded;
     const double d = c.bed.diameter, di = c.intruder_diameter();
     const double rho = c.bed.density, P0 = c.flow.pressure, gamma0 = c.flow.shear_rate;
     const theory::FluidAnalogue f =

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cell/shear_cell.hpp"
+#include "cli/inputs.hpp"
 #include "cli/commands.hpp"
 
 namespace granlift::cli {
@@ -25,14 +26,9 @@ void add_info_command(CLI::App& app, CommandContext& ctx) {
                   "steps to time for the run-time estimate (0 = no timing)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o, &ctx]() {
-    io::CaseSpec c;
-    try {
-      c = io::load_case(o->case_path, o->sets);
-    } catch (const io::CaseError& e) {
-      std::cerr << "granlift info: " << e.what() << "\n";
-      ctx.exit_code = 2;
-      return;
-    }
+    const auto loaded = load_case_or_report("info", o->case_path, o->sets, ctx);
+    if (!loaded) return;
+    const io::CaseSpec& c = *loaded;
     cell::ShearCell cell(c);
     const auto& s = cell.scales();
     const auto& n = cell.counts();

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cell/run_case.hpp"
+#include "cli/inputs.hpp"
 #include "cli/commands.hpp"
 
 #include <fmt/format.h>
@@ -56,14 +57,9 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin if it exists (same case; only run.measure_time may differ)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o, &ctx]() {
-    io::CaseSpec c;
-    try {
-      c = io::load_case(o->case_path, o->sets);
-    } catch (const io::CaseError& e) {
-      std::cerr << "granlift run: " << e.what() << "\n";
-      ctx.exit_code = 2;
-      return;
-    }
+    const auto loaded = load_case_or_report("run", o->case_path, o->sets, ctx);
+    if (!loaded) return;
+    const io::CaseSpec& c = *loaded;
     const bool tty = isatty(2);
     auto progress = [tty](const std::string& line) {
       if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;

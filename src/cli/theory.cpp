@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "cli/inputs.hpp"
 #include "io/case.hpp"
 #include "theory/fluid_lift.hpp"
 #include "theory/granular_scaling.hpp"
@@ -35,40 +36,6 @@ struct TheoryOptions {
   std::vector<std::string> sets;
   double packing_fraction = theory::kDefaultPackingFraction;
 };
-
-std::vector<double> parse_slip_list(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto b = item.find_first_not_of(" \t");
-    const auto e = item.find_last_not_of(" \t");
-    if (b == std::string::npos) {
-      throw CLI::ValidationError("--slip", "empty entry in '" + list +
-                                               "': give comma-separated velocities in m/s, "
-                                               "e.g. 0,0.05,0.1");
-    }
-    const std::string v = item.substr(b, e - b + 1);
-    double x = 0.0;
-    std::size_t pos = 0;
-    try {
-      x = std::stod(v, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (pos != v.size() || !std::isfinite(x)) {
-      throw CLI::ValidationError("--slip", "'" + v + "' is not a finite number (m/s) in '" +
-                                               list + "'");
-    }
-    out.push_back(x);
-  }
-  if (out.empty() || (!list.empty() && list.back() == ',')) {
-    throw CLI::ValidationError("--slip", "'" + list +
-                                             "' is not a list of velocities: give "
-                                             "comma-separated values in m/s, e.g. 0,0.05,0.1");
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -101,14 +68,10 @@ void add_theory_command(CLI::App& app, CommandContext& ctx) {
           },
           "in (0, 1]"));
   cmd->callback([opt, &ctx]() {
-    const std::vector<double> slips = parse_slip_list(opt->slip_list);
-    io::CaseSpec c;
-    try {
-      c = io::load_case(opt->case_path, opt->sets);
-    } catch (const io::CaseError& e) {
-      ctx.exit_code = 2;  // a bad case is bad input, like a bad flag
-      throw std::runtime_error(e.what());
-    }
+    const std::vector<double> slips = parse_velocity_list("--slip", opt->slip_list);
+    const auto loaded = load_case_or_report("theory", opt->case_path, opt->sets, ctx);
+    if (!loaded) return;
+    const io::CaseSpec& c = *loaded;
     const double d = c.bed.diameter, di = c.intruder_diameter();
     const double rho = c.bed.density, P0 = c.flow.pressure, gamma0 = c.flow.shear_rate;
     const double I = theory::inertial_number(gamma0, d, P0, rho);
