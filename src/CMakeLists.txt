@@ -41,6 +41,7 @@ granlift_part(measure DEPS granlift_core granlift_stats granlift_contact granlif
 granlift_part(cell DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_measure granlift_io granlift_stats granlift_theory)
 granlift_part(study DEPS granlift_io)
+granlift_part(report DEPS granlift_study granlift_theory granlift_io)
 if(GRANLIFT_FLUID)
   find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
   find_library(UMFPACK_LIBRARY umfpack REQUIRED)
@@ -52,7 +53,7 @@ if(GRANLIFT_FLUID)
 endif()
 granlift_part(cli DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_io granlift_measure granlift_cell granlift_stats
-              granlift_theory granlift_study ${GRANLIFT_FLUID_LIB} CLI11::CLI11)
+              granlift_theory granlift_study granlift_report ${GRANLIFT_FLUID_LIB} CLI11::CLI11)
 if(GRANLIFT_FLUID)
   target_compile_definitions(granlift_cli PUBLIC GRANLIFT_HAVE_FLUID=1)
 endif()

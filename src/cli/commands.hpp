@@ -18,5 +18,6 @@ void add_stats_command(CLI::App&, CommandContext&);
 void add_theory_command(CLI::App&, CommandContext&);
 void add_sweep_command(CLI::App&, CommandContext&);
 void add_fluid_command(CLI::App&, CommandContext&);
+void add_report_command(CLI::App&, CommandContext&);
 
 }  // namespace granlift::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   granlift::cli::add_stats_command(app, ctx);
   granlift::cli::add_theory_command(app, ctx);
   granlift::cli::add_sweep_command(app, ctx);
+  granlift::cli::add_report_command(app, ctx);
 #ifdef GRANLIFT_HAVE_FLUID
   granlift::cli::add_fluid_command(app, ctx);
 #endif

@@ -1,0 +1,617 @@
+// Claims against a study directory's tables.
+#include "report/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "io/case.hpp"
+#include "study/sweep.hpp"
+#include "theory/fluid_lift.hpp"
+
+namespace granlift::report {
+
+namespace fs = std::filesystem;
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::Pass: return "pass";
+    case Verdict::Fail: return "fail";
+    case Verdict::NotRun: return "not run";
+    case Verdict::NotMeasurableYet: return "not measurable yet";
+  }
+  return "?";
+}
+
+bool consistent(const Measured& v, double lo, double hi, double sigma) {
+  if (!std::isfinite(v.value)) return false;
+  const double s = sigma * (std::isfinite(v.se) ? v.se : 0.0);
+  return v.value + s >= lo && v.value - s <= hi;
+}
+
+StudyData load_study_data(const fs::path& dir, const fs::path& study_file) {
+  StudyData d;
+  d.dir = dir;
+  d.results = read_table((dir / "results.csv").string());
+  d.fits = read_table((dir / "fits.csv").string());
+  d.fluid = read_table((dir / "fluid" / "fluid.csv").string());
+  if (!study_file.empty()) {
+    d.study = study::load_study(study_file);
+    d.study_note = fmt::format("study {} (--study)", study_file.string());
+    return d;
+  }
+  std::ifstream in(dir / "study.json");
+  if (!in) {
+    d.study_note = fmt::format("no {}: the cases a claim needs are those results.csv lists",
+                               (dir / "study.json").string());
+    return d;
+  }
+  std::string source;
+  try {
+    source = nlohmann::json::parse(in).at("source").get<std::string>();
+  } catch (const std::exception& e) {
+    d.study_note = fmt::format("{} unreadable ({}): the cases a claim needs are those results.csv lists",
+                               (dir / "study.json").string(), e.what());
+    return d;
+  }
+  std::error_code ec;
+  if (source.empty() || !fs::exists(source, ec)) {
+    d.study_note = fmt::format("the study file '{}' named by {} is not there: the cases a claim "
+                               "needs are those results.csv lists (give --study FILE)",
+                               source, (dir / "study.json").string());
+    return d;
+  }
+  d.study = study::load_study(source);
+  d.study_note = fmt::format("study {} (from {})", source, (dir / "study.json").string());
+  return d;
+}
+
+namespace {
+
+// The keys that make a data set (fits.csv's row key) as case keys.
+const std::vector<std::pair<std::string, std::string>> kDataSetKeys = {
+    {"flow.shear_rate", "shear_rate"},         {"flow.pressure", "pressure"},
+    {"intruder.size_ratio", "size_ratio"},     {"intruder.motion", "motion"},
+    {"intruder.rotation", "rotation"},         {"intruder.angular_velocity_scaled", "angular_velocity_scaled"}};
+
+std::string unquote(std::string s) {
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  return s;
+}
+
+bool same_value(const std::string& a, const std::string& b) {
+  const auto x = to_number(a), y = to_number(b);
+  if (x && y) return *x == *y || std::abs(*x - *y) <= 1e-9 * std::max(std::abs(*x), std::abs(*y));
+  return unquote(a) == unquote(b);
+}
+
+// Does `cell` satisfy the filter? An empty cell satisfies nothing.
+bool holds(const Filter& f, const std::string& cell) {
+  if (cell.empty()) return false;
+  if (f.op == "in")
+    return std::any_of(f.values.begin(), f.values.end(),
+                       [&](const std::string& v) { return same_value(cell, v); });
+  const std::string& v = f.values.front();
+  if (f.op == "=") return same_value(cell, v);
+  if (f.op == "!=") return !same_value(cell, v);
+  const auto x = to_number(cell), y = to_number(v);
+  if (!x || !y) return false;
+  if (f.op == "<") return *x < *y && !same_value(cell, v);
+  if (f.op == "<=") return *x <= *y || same_value(cell, v);
+  if (f.op == ">") return *x > *y && !same_value(cell, v);
+  return *x >= *y || same_value(cell, v);  // >=
+}
+
+std::string fmt_num(double v) { return fmt::format("{:.4g}", v); }
+
+// One table seen through a claim's source: rows, key lookup, quantities.
+class View {
+ public:
+  View(const Table& t, Source s, const Table* results) : t_(t), s_(s), results_(results) {
+    if (s_ == Source::Fluid) read_fluid_analogue();
+  }
+
+  std::size_t size() const { return t_.rows.size(); }
+
+  // The cell for a filter/match key, or "" when the row has none.
+  std::string key(std::size_t r, const std::string& k) const {
+    const int i = key_column(k);
+    std::string cell = i >= 0 ? t_.rows[r][static_cast<std::size_t>(i)] : std::string();
+    if (cell.empty() && s_ == Source::Results && k == "flow.slip_velocity_scaled") {
+      const int j = t_.index("scaled.slip");  // a case given in m/s
+      if (j >= 0) cell = t_.rows[r][static_cast<std::size_t>(j)];
+    }
+    return cell;
+  }
+  int key_column(const std::string& k) const {
+    if (t_.has(k)) return t_.index(k);
+    if (s_ == Source::Results) return t_.index("case." + k);
+    if (s_ == Source::Fits)
+      for (const auto& [ck, fk] : kDataSetKeys)
+        if (ck == k) return t_.index(fk);
+    return -1;
+  }
+
+  std::string label(std::size_t r) const {
+    if (s_ == Source::Results && t_.has("name")) return key(r, "name");
+    std::vector<std::string> parts;
+    if (s_ == Source::Fits) {
+      for (const auto& [ck, fk] : kDataSetKeys) {
+        const int i = t_.index(fk);
+        if (i >= 0 && !t_.rows[r][static_cast<std::size_t>(i)].empty())
+          parts.push_back(fk + "=" + t_.rows[r][static_cast<std::size_t>(i)]);
+      }
+    } else {
+      for (const char* c : {"slip_scaled", "slip_velocity"}) {
+        const int i = t_.index(c);
+        if (i >= 0) {
+          parts.push_back(std::string(c) + "=" + t_.rows[r][static_cast<std::size_t>(i)]);
+          break;
+        }
+      }
+    }
+    return parts.empty() ? fmt::format("row {}", r + 1) : fmt::format("{}", fmt::join(parts, " "));
+  }
+
+  bool done(std::size_t r) const {
+    if (s_ != Source::Results) return true;
+    const int i = t_.index("status");
+    return i < 0 || t_.rows[r][static_cast<std::size_t>(i)] == "done";
+  }
+  std::string status(std::size_t r) const {
+    const int i = t_.index("status");
+    return i < 0 ? std::string("done") : t_.rows[r][static_cast<std::size_t>(i)];
+  }
+
+  bool in_groups(std::size_t r, const std::vector<std::string>& groups) const {
+    if (groups.empty()) return true;
+    if (s_ == Source::Results) return row_in_groups(t_, r, groups);
+    // A data set is in a group when some case of the group belongs to it.
+    if (!results_) return false;
+    for (std::size_t q = 0; q < results_->rows.size(); ++q) {
+      if (!row_in_groups(*results_, q, groups)) continue;
+      bool same = true;
+      for (const auto& [ck, fk] : kDataSetKeys) {
+        const int i = t_.index(fk), j = results_->index("case." + ck);
+        if (i < 0 || j < 0) continue;
+        if (!same_value(t_.rows[r][static_cast<std::size_t>(i)],
+                        results_->rows[q][static_cast<std::size_t>(j)]))
+          same = false;
+      }
+      if (same) return true;
+    }
+    return false;
+  }
+
+  bool matches(std::size_t r, const Selection& s) const {
+    if (!in_groups(r, s.groups)) return false;
+    for (const auto& f : s.where)
+      if (!holds(f, key(r, f.key))) return false;
+    return true;
+  }
+
+  // Columns an expression reads that this table cannot give.
+  std::vector<std::string> absent(const Expression& e) const {
+    std::vector<std::string> out;
+    for (const auto& c : e.columns())
+      if (!virtual_column(c) && !t_.has(c)) out.push_back(c);
+    return out;
+  }
+
+  // The quantity on row r; throws std::runtime_error naming an empty cell.
+  Measured quantity(std::size_t r, const Expression& e) const {
+    return e.evaluate([&](const std::string& c) -> Measured {
+      if (virtual_column(c)) return theory_value(r, c);
+      const auto v = to_number(t_.rows[r][static_cast<std::size_t>(t_.index(c))]);
+      if (!v)
+        throw std::runtime_error(fmt::format("{}: {} has no number in column '{}'", t_.source,
+                                             label(r), c));
+      Measured m{*v, 0.0};
+      const std::string se_col = c.size() > 5 && c.compare(c.size() - 5, 5, ".mean") == 0
+                                     ? c.substr(0, c.size() - 5) + ".sem"
+                                     : c + "_sem";
+      if (const int j = t_.index(se_col); j >= 0)
+        if (const auto s = to_number(t_.rows[r][static_cast<std::size_t>(j)])) m.se = *s;
+      return m;
+    });
+  }
+
+ private:
+  static bool row_in_groups(const Table& t, std::size_t r, const std::vector<std::string>& groups) {
+    const int i = t.index("groups");
+    if (i < 0) return false;
+    std::stringstream ss(t.rows[r][static_cast<std::size_t>(i)]);
+    std::string g;
+    while (std::getline(ss, g, ';'))
+      if (std::find(groups.begin(), groups.end(), g) != groups.end()) return true;
+    return false;
+  }
+
+  // theory.lift_saffman and theory.lift_shi_rzehak (N): the fluid-theory
+  // lift (paper eqs. C.1, C.2) for the row's flow, from the theory module.
+  static bool virtual_column(const std::string& c) {
+    return c == "theory.lift_saffman" || c == "theory.lift_shi_rzehak";
+  }
+  double number(std::size_t r, const std::string& col) const {
+    const int i = t_.index(col);
+    const auto v = i >= 0 ? to_number(t_.rows[r][static_cast<std::size_t>(i)]) : std::nullopt;
+    if (!v)
+      throw std::runtime_error(fmt::format("{}: {} has no number in column '{}' (needed for the "
+                                           "fluid-theory lift)", t_.source, label(r), col));
+    return *v;
+  }
+  Measured theory_value(std::size_t r, const std::string& c) const {
+    theory::FluidAnalogue f;
+    double slip = 0;
+    if (s_ == Source::Results) {
+      const double d = number(r, "case.bed.diameter");
+      f = theory::granular_fluid_analogue(d, d * number(r, "case.intruder.size_ratio"),
+                                          number(r, "case.bed.density"), number(r, "case.flow.pressure"),
+                                          number(r, "case.flow.shear_rate"));
+      slip = number(r, "case.flow.slip_velocity");
+    } else if (s_ == Source::Fluid && fluid_) {
+      f = *fluid_;
+      slip = number(r, "slip_velocity");
+    } else {
+      throw std::runtime_error(fmt::format(
+          "{}: {} is known only for results.csv rows and for a fluid.csv whose '#' line gives "
+          "rho_f, eta, a, gamma0 and P0", t_.source, c));
+    }
+    const double v = c == "theory.lift_saffman" ? theory::saffman_lift(f, slip)
+                                                : theory::shi_rzehak_lift(f, slip);
+    return {v, 0.0};
+  }
+  // fluid.csv's '#' line: "... rho_f=1450 kg/m3 eta=77.7 Pa s a=0.0075 m gamma0=5 1/s P0=1000 Pa ..."
+  void read_fluid_analogue() {
+    for (const auto& line : t_.comments) {
+      std::map<std::string, double> kv;
+      std::stringstream ss(line);
+      std::string tok;
+      while (ss >> tok) {
+        const auto eq = tok.find('=');
+        if (eq == std::string::npos) continue;
+        if (const auto v = to_number(tok.substr(eq + 1))) kv[tok.substr(0, eq)] = *v;
+      }
+      if (kv.count("rho_f") && kv.count("eta") && kv.count("a") && kv.count("gamma0")) {
+        theory::FluidAnalogue f;
+        f.density = kv["rho_f"];
+        f.viscosity = kv["eta"];
+        f.radius = kv["a"];
+        f.shear_rate = kv["gamma0"];
+        f.pressure = kv.count("P0") ? kv["P0"] : 0.0;
+        fluid_ = f;
+        return;
+      }
+    }
+  }
+
+  const Table& t_;
+  Source s_;
+  const Table* results_;
+  std::optional<theory::FluidAnalogue> fluid_;
+};
+
+// The flattened resolved case, "section.key" -> text, for filters.
+std::map<std::string, std::string> case_cells(const io::CaseSpec& spec) {
+  std::vector<std::pair<std::string, nlohmann::json>> flat;
+  study::flatten(io::case_to_json(spec), "", flat);
+  std::map<std::string, std::string> out;
+  for (auto& [k, v] : flat)
+    out[k] = v.is_string() ? v.get<std::string>() : v.is_null() ? std::string() : v.dump();
+  return out;
+}
+
+bool spec_matches(const study::StudyCase& sc, const Selection& s) {
+  if (!s.groups.empty() &&
+      std::none_of(sc.groups.begin(), sc.groups.end(), [&](const std::string& g) {
+        return std::find(s.groups.begin(), s.groups.end(), g) != s.groups.end();
+      }))
+    return false;
+  const auto cells = case_cells(sc.spec);
+  for (const auto& f : s.where) {
+    auto it = cells.find(f.key);
+    if (it == cells.end()) continue;  // not a case key (e.g. a fits column): no say here
+    if (!holds(f, it->second)) return false;
+  }
+  return true;
+}
+
+// The cases behind a selection and which of them are not done.
+void needed_cases(const Selection& s, Source src, const StudyData& d, ClaimResult& res,
+                  std::set<std::string>& seen) {
+  if (src == Source::Fluid) return;
+  std::map<std::string, std::string> status;
+  if (d.results) {
+    const int n = d.results->index("name"), st = d.results->index("status");
+    if (n >= 0)
+      for (const auto& row : d.results->rows)
+        status[row[static_cast<std::size_t>(n)]] = st >= 0 ? row[static_cast<std::size_t>(st)] : "done";
+  }
+  if (d.study) {
+    for (const auto& sc : d.study->cases) {
+      if (!spec_matches(sc, s) || !seen.insert(sc.name).second) continue;
+      ++res.needed;
+      const auto it = status.find(sc.name);
+      const std::string st = it == status.end() ? "absent" : it->second;
+      if (st == "done") continue;
+      const double ps = study::estimate_cost(sc.spec).particle_steps;
+      res.missing.push_back({sc.name, st, ps, fmt::format("{}", fmt::join(sc.varied, " "))});
+      res.missing_particle_steps += ps;
+    }
+    return;
+  }
+  if (!d.results) return;
+  View v(*d.results, Source::Results, nullptr);
+  Selection cases_only = s;
+  // Without the study, the case keys of results.csv decide; a filter on a
+  // non-case column (fits) is left out.
+  cases_only.where.erase(std::remove_if(cases_only.where.begin(), cases_only.where.end(),
+                                        [&](const Filter& f) { return v.key_column(f.key) < 0; }),
+                         cases_only.where.end());
+  for (std::size_t r = 0; r < v.size(); ++r) {
+    if (!v.matches(r, cases_only)) continue;
+    const std::string name = v.label(r);
+    if (!seen.insert(name).second) continue;
+    ++res.needed;
+    if (v.done(r)) continue;
+    double ps = 0;
+    try {
+      ps = study::estimate_cost(io::load_case((d.dir / "cases" / name / "case.toml").string()))
+               .particle_steps;
+    } catch (const std::exception&) {
+    }
+    res.missing.push_back({name, v.status(r), ps, ""});
+    res.missing_particle_steps += ps;
+  }
+}
+
+const Table* table_for(Source s, const StudyData& d) {
+  switch (s) {
+    case Source::Results: return d.results ? &*d.results : nullptr;
+    case Source::Fits: return d.fits ? &*d.fits : nullptr;
+    case Source::Fluid: return d.fluid ? &*d.fluid : nullptr;
+  }
+  return nullptr;
+}
+
+std::string table_name(Source s) {
+  switch (s) {
+    case Source::Results: return "results.csv";
+    case Source::Fits: return "fits.csv";
+    case Source::Fluid: return "fluid/fluid.csv";
+  }
+  return "?";
+}
+
+std::string how_to_make(Source s) {
+  switch (s) {
+    case Source::Results: return "run the study: granlift sweep STUDY.toml --out DIR";
+    case Source::Fits: return "DIR/fits.csv (the per-data-set lift fits) is written from results.csv";
+    case Source::Fluid:
+      return "run the fluid analogue: granlift fluid examples/paper-base.toml --slip LIST --out DIR/fluid";
+  }
+  return "";
+}
+
+// Rows of a selection with their quantity; problems go to res.reasons.
+std::vector<std::pair<std::size_t, Measured>> rows_of(const View& v, const Selection& s,
+                                                      const Expression& e, ClaimResult& res) {
+  std::vector<std::pair<std::size_t, Measured>> out;
+  for (std::size_t r = 0; r < v.size(); ++r) {
+    if (!v.done(r) || !v.matches(r, s)) continue;
+    try {
+      out.emplace_back(r, v.quantity(r, e));
+    } catch (const std::exception& ex) {
+      res.reasons.push_back(ex.what());
+    }
+  }
+  return out;
+}
+
+// Distance of v outside [lo, hi] less the sigma allowance (> 0: inconsistent).
+double excess(const Measured& m, double lo, double hi, double sigma) {
+  const double d = m.value < lo ? lo - m.value : m.value > hi ? m.value - hi
+                                                               : -std::min(m.value - lo, hi - m.value);
+  return d - sigma * m.se;
+}
+
+void reduce(const Claim& c, ClaimResult& res) {
+  for (auto& it : res.items) it.consistent = consistent(it.m, c.lo, c.hi, c.sigma);
+  if (res.items.empty()) return;
+  switch (c.over) {
+    case Over::Each: {
+      auto worst = std::max_element(res.items.begin(), res.items.end(), [&](const Item& a, const Item& b) {
+        return excess(a.m, c.lo, c.hi, c.sigma) < excess(b.m, c.lo, c.hi, c.sigma);
+      });
+      res.value = worst->m;
+      res.value_label = fmt::format("least favourable of {}: {}", res.items.size(), worst->label);
+      return;
+    }
+    case Over::Mean: {
+      double s = 0, v = 0;
+      for (const auto& it : res.items) s += it.m.value, v += it.m.se * it.m.se;
+      const double n = static_cast<double>(res.items.size());
+      res.value = Measured{s / n, std::sqrt(v) / n};
+      res.value_label = fmt::format("mean of {}", res.items.size());
+      return;
+    }
+    case Over::Max:
+    case Over::Min: {
+      auto cmp = [](const Item& a, const Item& b) { return a.m.value < b.m.value; };
+      auto it = c.over == Over::Max ? std::max_element(res.items.begin(), res.items.end(), cmp)
+                                    : std::min_element(res.items.begin(), res.items.end(), cmp);
+      res.value = it->m;
+      res.value_label = fmt::format("{} of {}: {}", to_string(c.over), res.items.size(), it->label);
+      return;
+    }
+  }
+}
+
+Measured combine(Combine how, const Measured& a, const Measured& b) {
+  switch (how) {
+    case Combine::Difference: return {a.value - b.value, std::hypot(a.se, b.se)};
+    case Combine::Sum: return {a.value + b.value, std::hypot(a.se, b.se)};
+    case Combine::Ratio: {
+      const double q = a.value / b.value;
+      return {q, std::hypot(a.se / b.value, q * b.se / b.value)};
+    }
+  }
+  return {};
+}
+
+std::string keys_text(const View& v, std::size_t r, const std::vector<std::string>& keys) {
+  std::vector<std::string> parts;
+  for (const auto& k : keys) parts.push_back(k + "=" + v.key(r, k));
+  return fmt::format("{}", fmt::join(parts, " "));
+}
+
+void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
+  std::set<std::string> seen;
+  needed_cases(c.cases, c.source, d, res, seen);
+  if (c.kind == Kind::Paired) needed_cases(c.against, c.source, d, res, seen);
+  const Table* t = table_for(c.source, d);
+  if (!t) {
+    res.reasons.push_back(fmt::format("no {} in {} ({})", table_name(c.source), d.dir.string(),
+                                      how_to_make(c.source)));
+    return;
+  }
+  const View v(*t, c.source, d.results ? &*d.results : nullptr);
+  const Expression e(c.cases.quantity);
+  auto missing_columns = v.absent(e);
+  std::optional<Expression> eb;
+  if (c.kind == Kind::Paired) {
+    eb.emplace(c.against.quantity);
+    for (const auto& m : v.absent(*eb))
+      if (std::find(missing_columns.begin(), missing_columns.end(), m) == missing_columns.end())
+        missing_columns.push_back(m);
+  }
+  if (!missing_columns.empty()) {
+    res.reasons.push_back(fmt::format(
+        "{} has no column {} (granlift does not write it yet, or the table predates it)",
+        table_name(c.source), fmt::format("'{}'", fmt::join(missing_columns, "', '"))));
+    return;
+  }
+  const auto rows = rows_of(v, c.cases, e, res);
+  switch (c.kind) {
+    case Kind::Band:
+      for (const auto& [r, m] : rows) res.items.push_back({v.label(r), m, true});
+      break;
+    case Kind::Paired: {
+      const auto other = rows_of(v, c.against, *eb, res);
+      for (const auto& [r, m] : rows) {
+        std::vector<const std::pair<std::size_t, Measured>*> hits;
+        for (const auto& o : other) {
+          bool same = true;
+          for (std::size_t k = 0; k < c.match.size() && same; ++k) {
+            std::string a = v.key(r, c.match[k]);
+            if (k == 0 && c.mirror)
+              if (const auto x = to_number(a)) a = fmt::format("{}", -*x);
+            same = same_value(a, v.key(o.first, c.match[k]));
+          }
+          if (same) hits.push_back(&o);
+        }
+        if (hits.size() != 1) {
+          res.reasons.push_back(fmt::format("{}: {} rows of 'against' match {}", v.label(r), hits.size(),
+                                            c.match.empty() ? std::string("(no match keys)")
+                                                            : keys_text(v, r, c.match)));
+          continue;
+        }
+        res.items.push_back({fmt::format("{} vs {}", v.label(r), v.label(hits[0]->first)),
+                             combine(c.combine, m, hits[0]->second), true});
+      }
+      break;
+    }
+    case Kind::Monotonic: {
+      std::vector<std::pair<double, std::pair<std::size_t, Measured>>> sorted;
+      for (const auto& rm : rows) {
+        const auto x = to_number(v.key(rm.first, c.along));
+        if (!x) {
+          res.reasons.push_back(fmt::format("{}: no number for '{}'", v.label(rm.first), c.along));
+          continue;
+        }
+        sorted.push_back({*x, rm});
+      }
+      std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (std::size_t k = 1; k < sorted.size(); ++k) {
+        if (sorted[k].first == sorted[k - 1].first) {
+          res.reasons.push_back(fmt::format("two rows with {} = {}: narrow 'where' to one row per value",
+                                            c.along, fmt_num(sorted[k].first)));
+          res.items.clear();
+          break;
+        }
+        const Measured step = combine(Combine::Difference, sorted[k].second.second, sorted[k - 1].second.second);
+        const double sign = c.increasing ? 1.0 : -1.0;
+        res.items.push_back({fmt::format("{} {} -> {}", c.along, fmt_num(sorted[k - 1].first),
+                                         fmt_num(sorted[k].first)),
+                             {sign * step.value, step.se}, true});
+      }
+      break;
+    }
+    case Kind::Spread: {
+      std::map<std::string, std::vector<std::pair<std::size_t, Measured>>> buckets;
+      for (const auto& rm : rows) buckets[keys_text(v, rm.first, c.match)].push_back(rm);
+      for (const auto& [key, members] : buckets) {
+        if (members.size() < 2) continue;
+        auto cmp = [](const auto& a, const auto& b) { return a.second.value < b.second.value; };
+        const auto hi = *std::max_element(members.begin(), members.end(), cmp);
+        const auto lo = *std::min_element(members.begin(), members.end(), cmp);
+        res.items.push_back({fmt::format("{}{}max {} - min {} ({} rows)", key, key.empty() ? "" : ": ",
+                                         v.label(hi.first), v.label(lo.first), members.size()),
+                             combine(Combine::Difference, hi.second, lo.second), true});
+      }
+      break;
+    }
+    case Kind::NotMeasurableYet: break;
+  }
+  if (res.items.empty() && res.reasons.empty())
+    res.reasons.push_back(fmt::format("no finished rows of {} match this claim's selection",
+                                      table_name(c.source)));
+  reduce(c, res);
+}
+
+}  // namespace
+
+std::vector<ClaimResult> evaluate(const ClaimsFile& claims, const StudyData& data) {
+  std::vector<ClaimResult> out;
+  for (const auto& c : claims.claims) {
+    ClaimResult r;
+    r.claim = &c;
+    if (c.kind == Kind::NotMeasurableYet) {
+      r.verdict = Verdict::NotMeasurableYet;
+      r.reasons.push_back(c.missing);
+      out.push_back(std::move(r));
+      continue;
+    }
+    try {
+      evaluate_one(c, data, r);
+    } catch (const std::exception& e) {
+      r.reasons.push_back(e.what());
+      r.items.clear();
+      r.value.reset();
+    }
+    if (!r.value || !r.missing.empty()) {
+      r.verdict = Verdict::NotRun;
+      r.partial = r.value.has_value();
+      if (!r.missing.empty())
+        r.reasons.insert(r.reasons.begin(),
+                         fmt::format("{} of {} needed cases are not done", r.missing.size(), r.needed));
+    } else if (c.over == Over::Each) {
+      r.verdict = std::all_of(r.items.begin(), r.items.end(), [](const Item& i) { return i.consistent; })
+                      ? Verdict::Pass
+                      : Verdict::Fail;
+    } else {
+      r.verdict = consistent(*r.value, c.lo, c.hi, c.sigma) ? Verdict::Pass : Verdict::Fail;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace granlift::report
