@@ -220,13 +220,13 @@ Claim read_claim(const toml::table& t, const Reader& base_reader, double default
   Reader r = base_reader;
   Claim c;
   c.line = static_cast<int>(t.source().begin.line);
-  r.check_keys(t, kClaimKeys, " in a [[claim]]");
   c.id = r.string(t, "id", true);
   if (c.id.empty() || !std::all_of(c.id.begin(), c.id.end(), [](char ch) {
         return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_';
       }))
     r.fail(*t.get("id"), fmt::format("id = '{}': use letters, digits, '-' and '_' only", c.id));
   r.set_context(fmt::format("claim '{}': ", c.id));
+  r.check_keys(t, kClaimKeys, " in a [[claim]]");
   c.figure = r.string(t, "figure", true);
   c.paper_figure = r.string(t, "paper_figure", false);
   c.statement = r.string(t, "statement", true);

@@ -2,6 +2,7 @@
 // allowed; the paper's claims file parses.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "report/claims.hpp"

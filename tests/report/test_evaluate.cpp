@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -132,7 +133,7 @@ id = "pass-fits"
 figure = "fig5"
 statement = "peak from fits"
 source = "fits"
-group = "g"
+group = "g2"
 quantity = "lift_max_scaled"
 paper = 1
 tolerance = 0.3
@@ -215,7 +216,7 @@ TEST_F(SyntheticStudy, Verdicts) {
 TEST_F(SyntheticStudy, FitsRowsFollowTheGroupsDataSet) {
   const auto& r = get("pass-fits");
   EXPECT_EQ(r.verdict, Verdict::Pass);
-  ASSERT_EQ(r.items.size(), 1u);  // the P0 = 500 data set is not in group g
+  ASSERT_EQ(r.items.size(), 1u);  // the P0 = 500 data set is not in group g2
   EXPECT_DOUBLE_EQ(r.value->value, 1.1);
   EXPECT_DOUBLE_EQ(r.value->se, 0.05);
 }
