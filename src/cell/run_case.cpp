@@ -13,6 +13,7 @@
 
 #include "cell/run_case.hpp"
 
+#include "cell/adaptive_measure.hpp"
 #include "cell/shear_cell.hpp"
 #include "cell/summary.hpp"
 #include "io/atomic_file.hpp"
@@ -96,7 +97,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   io::write_file_atomically((fs::path(out_dir) / "case.resolved.toml").string(), io::case_to_toml(c));
 
   const double dt = sim.dt;
-  const std::uint64_t total = cell.total_steps();
+  std::uint64_t total = cell.total_steps();
   const auto every = [&](double interval) -> std::uint64_t {
     return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / dt)) : 0;
   };
@@ -108,6 +109,11 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   const std::uint64_t first_step = sim.step_count;
   std::uint64_t measure_steps = 0;
   double measure_seconds = 0;
+  // With run.target_sem the measure phase is lengthened, in steps of at
+  // least a quarter of run.measure_time, until the correlated standard error
+  // of F*_L reaches the target or the phase reaches run.max_measure_time.
+  AdaptiveMeasure adaptive(c, cell.scales().lift_scale);
+  for (;;) {
   while (sim.step_count < total) {
     const std::uint64_t next = sim.step_count + 1;
     if (ckpt_every && next % ckpt_every == 0 && next < total) sim.rebuild_next_step = true;
@@ -145,6 +151,9 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                            hms((total - sim.step_count) / rate)));
     }
   }
+    if (!adaptive.extend(cell, samples)) break;
+    total = cell.total_steps();
+  }
   const double wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -154,7 +163,9 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   perf.wall_seconds = wall_seconds;
   perf.threads = omp_get_max_threads();
   perf.resumed = resumed;
-  const nlohmann::json j = run_summary(cell, samples, profile, perf);
+  nlohmann::json j = run_summary(cell, samples, profile, perf);
+  j["adaptive_measure"] = adaptive.summary(cell, samples);
+  j["case"] = io::case_to_json(c);  // the case as given (adaptive_measure says how long phase 3 ran)
   profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);

@@ -79,6 +79,11 @@ void ShearCell::refresh_indices() {
 
 double ShearCell::total_time() const { return protocol_.phases().total_time(); }
 
+void ShearCell::set_measure_time(double t) {
+  spec_.run.measure_time = t;
+  protocol_.set_measure_time(t);
+}
+
 std::uint64_t ShearCell::total_steps() const {
   return static_cast<std::uint64_t>(std::llround(total_time() / sim_.dt));
 }
@@ -236,6 +241,12 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
     throw CheckpointError(fmt::format("checkpoint '{}' is damaged: its header lacks a field ({})",
                                       path, e.what()));
   }
+  // An adaptive run (run.target_sem) resumes with the measure phase it had
+  // reached.
+  if (spec_.run.target_sem > 0 && stored_measure > spec_.run.measure_time)
+    set_measure_time(std::min(stored_measure, spec_.run.max_measure_time > 0
+                                                  ? spec_.run.max_measure_time
+                                                  : 4.0 * spec_.run.measure_time));
   if (step_count > total_steps())
     throw CheckpointError(fmt::format(
         "checkpoint {} is at t = {:.6g} s, past the end of this case (t = {:.6g} s with "

@@ -35,6 +35,8 @@ class ShearCell {
   const integrate::Simulation& sim() const { return sim_; }
 
   double total_time() const;
+  // Lengthens (or shortens) the measure phase (adaptive averaging, resume).
+  void set_measure_time(double t);
   int phase() const;  // of the current time
   std::uint64_t total_steps() const;
 

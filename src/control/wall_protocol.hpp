@@ -58,6 +58,7 @@ class WallProtocol {
 
   const WallPair& walls() const { return state_.walls; }
   const Phases& phases() const { return phases_; }
+  void set_measure_time(double t) { phases_.measure_time = t; }
   const WallProtocolState& state() const { return state_; }
   void restore(const WallProtocolState& s) { state_ = s; }
 

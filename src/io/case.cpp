@@ -118,6 +118,11 @@ const std::vector<KeyDef>& keys() {
     v.push_back(GL_REAL(run, settle_time, run, "s, phase 2: fixed volume, not measured"));
     v.push_back(GL_REAL(run, measure_time, run, "s, phase 3: fixed volume, averaged"));
     v.push_back(GL_REAL(run, sample_interval, run, "s, between samples in phase 3"));
+    v.push_back(GL_REAL(run, target_sem, run,
+                        "target standard error of F*_L: phase 3 is lengthened until it is reached "
+                        "(0 = off)"));
+    v.push_back(GL_REAL(run, max_measure_time, run,
+                        "s, the longest phase 3 with run.target_sem (0 = 4 x run.measure_time)"));
     v.push_back(KeyDef{"run", "seed", Kind::Integer, "random seed (>= 0)", {},
                        [](const CaseSpec& c) -> Value {
                          return static_cast<std::int64_t>(c.run.seed);
@@ -517,6 +522,12 @@ void check(const CaseSpec& c) {
     bad("run.sample_interval", num(c.run.sample_interval),
         fmt::format("must be >= run.time_step = {} s (one sample per step at most)",
                     num(c.run.time_step)));
+  nonneg("run.target_sem", c.run.target_sem, "standard error of F*_L; 0 = off");
+  nonneg("run.max_measure_time", c.run.max_measure_time, "s; 0 = 4 x run.measure_time");
+  if (c.run.max_measure_time > 0 && c.run.max_measure_time < c.run.measure_time)
+    bad("run.max_measure_time", num(c.run.max_measure_time),
+        fmt::format("must be >= run.measure_time = {} s (or 0 = 4 x run.measure_time)",
+                    num(c.run.measure_time)));
   if (c.run.threads < 0) bad("run.threads", std::to_string(c.run.threads), "must be >= 0 (0 = all cores)");
   // seed is unsigned in CaseSpec; TOML integers are signed, so > 2^63 cannot
   // be written back.

@@ -63,6 +63,11 @@ struct RunSpec {
   double settle_time = 2.0;       // s, phase 2 before measuring (fixed volume)
   double measure_time = 4.0;      // s, phase 3 (fixed volume, averaging)
   double sample_interval = 1e-3;  // s
+  // Adaptive averaging: lengthen phase 3 until the correlated standard
+  // error of F*_L is at most target_sem (0 = off), up to max_measure_time
+  // (0 = 4 x measure_time).
+  double target_sem = 0.0;
+  double max_measure_time = 0.0;  // s
   std::uint64_t seed = 1;
   int threads = 0;                // 0 = all cores
 };
