@@ -20,6 +20,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "io/suggest.hpp"
+
 namespace granlift::io {
 namespace {
 
@@ -164,37 +166,11 @@ std::vector<std::string_view> section_names() {
   return s;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-// Closest candidate if it is plausibly a typo (distance <= max(2, |s|/3)).
-std::string closest(std::string_view s, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const auto d = edit_distance(s, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  const std::size_t limit = std::max<std::size_t>(2, s.size() / 3);
-  return best_d <= limit ? best : std::string{};
-}
-
 std::string suggest_key(std::string_view section, std::string_view name) {
   std::vector<std::string> in_section;
   for (const auto& k : keys())
     if (k.section == section) in_section.emplace_back(k.name);
-  if (auto c = closest(name, in_section); !c.empty())
+  if (auto c = closest_match(name, in_section); !c.empty())
     return fmt::format("; did you mean '{}.{}'?", section, c);
   // The right key in the wrong section (e.g. [flow] time_step).
   std::vector<std::string> all;
@@ -202,7 +178,7 @@ std::string suggest_key(std::string_view section, std::string_view name) {
     if (k.name == name) return fmt::format("; did you mean '{}'?", k.full());
     all.push_back(std::string(k.name));
   }
-  if (auto c = closest(name, all); !c.empty())
+  if (auto c = closest_match(name, all); !c.empty())
     for (const auto& k : keys())
       if (k.name == c) return fmt::format("; did you mean '{}'?", k.full());
   std::string list;
@@ -215,7 +191,7 @@ std::string suggest_section(std::string_view section) {
   for (auto s : section_names()) names.emplace_back(s);
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  if (auto c = closest(section, names); !c.empty())
+  if (auto c = closest_match(section, names); !c.empty())
     return fmt::format("; did you mean '{}'? (sections: {})", c, list);
   return fmt::format(" (sections: {})", list);
 }
