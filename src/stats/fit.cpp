@@ -174,7 +174,7 @@ PeakFit fit_parabola_peak(std::span<const double> x, std::span<const double> y,
   const PolyFit f = weighted_polyfit(x, y, sigma, 2, opt);
   const double c0 = f.coef[0], c1 = f.coef[1], c2 = f.coef[2];
   if (!(c2 < 0.0)) {
-    throw std::runtime_error("fit_parabola_peak: fitted curvature " + std::to_string(c2) +
+    throw NoMaximum("fit_parabola_peak: fitted curvature " + std::to_string(c2) +
                              " is not negative, the data have no maximum in this window");
   }
   PeakFit pk;
@@ -198,6 +198,8 @@ PeakFit fit_parabola_peak(std::span<const double> x, std::span<const double> y,
   pk.dof = f.dof;
   pk.first = 0;
   pk.count = x.size();
+  pk.x_first = *std::min_element(x.begin(), x.end());
+  pk.x_last = *std::max_element(x.begin(), x.end());
   return pk;
 }
 
@@ -233,6 +235,8 @@ ZeroCrossingFit fit_zero_crossing(std::span<const double> x, std::span<const dou
   z.dof = f.dof;
   z.first = 0;
   z.count = x.size();
+  z.x_first = *std::min_element(x.begin(), x.end());
+  z.x_last = *std::max_element(x.begin(), x.end());
   return z;
 }
 
@@ -251,7 +255,7 @@ ZeroCrossingFit fit_zero_crossing_around_sign_change(std::span<const double> x,
     }
   }
   if (k == idx.size()) {
-    throw std::runtime_error("fit_zero_crossing_around_sign_change: y never changes sign");
+    throw NoSignChange("fit_zero_crossing_around_sign_change: y never changes sign");
   }
   const std::size_t h = std::max<std::size_t>(half_window, 1);
   // h points below the crossing (ending at k-1) and h above (from k).
@@ -260,6 +264,36 @@ ZeroCrossingFit fit_zero_crossing_around_sign_change(std::span<const double> x,
   ZeroCrossingFit z = fit_zero_crossing(s.x, s.y, s.s, opt);
   z.first = first;
   z.count = count;
+  return z;
+}
+
+ZeroCrossingFit fit_zero_crossing_after_max(std::span<const double> x, std::span<const double> y,
+                                            std::span<const double> sigma,
+                                            std::size_t half_window, const FitOptions& opt) {
+  check_inputs(x, y, sigma, 2, "fit_zero_crossing_after_max");
+  const auto idx = order_by_x(x);
+  std::size_t imax = 0;
+  for (std::size_t i = 1; i < idx.size(); ++i)
+    if (y[idx[i]] > y[idx[imax]]) imax = i;
+  std::size_t k = idx.size();  // first i > imax with y[i-1] > 0 >= y[i]
+  for (std::size_t i = imax + 1; i < idx.size(); ++i) {
+    if (y[idx[i - 1]] > 0.0 && y[idx[i]] <= 0.0) {
+      k = i;
+      break;
+    }
+  }
+  if (k == idx.size()) {
+    throw NoSignChange(
+        "fit_zero_crossing_after_max: y does not fall through zero after its maximum");
+  }
+  const std::size_t h = std::max<std::size_t>(half_window, 1);
+  // Up to h points from k-1 down (not before the maximum), h from k up.
+  const std::size_t first = std::max(imax, k >= h ? k - h : 0);
+  const std::size_t last = std::min(idx.size(), k + h);  // one past
+  const Subset s = take(x, y, sigma, idx, first, last - first);
+  ZeroCrossingFit z = fit_zero_crossing(s.x, s.y, s.s, opt);
+  z.first = first;
+  z.count = last - first;
   return z;
 }
 

@@ -189,3 +189,54 @@ TEST(ZeroCrossing, AroundFirstSignChange) {
   EXPECT_THROW(gs::fit_zero_crossing_around_sign_change(x, std::vector<double>(13, 1.0), s, 2),
                std::runtime_error);
 }
+
+TEST(ZeroCrossing, AfterTheMaximumIgnoresSignChangesBeforeIt) {
+  // Lift-like: noise below zero near x = 0, a maximum at 1, then a linear
+  // fall through zero at 3.25 (the reversal at finite slip).
+  std::vector<double> x, y, s;
+  for (int i = 0; i <= 10; ++i) {
+    const double u = 0.5 * i;
+    x.push_back(u);
+    y.push_back(u == 0.0 ? -0.2 : u <= 1.0 ? u : 1.0 - (u - 1.0) / 2.25);
+    s.push_back(0.02);
+  }
+  const auto z = gs::fit_zero_crossing_after_max(x, y, s, 2);
+  EXPECT_NEAR(z.x0, 3.25, 1e-12);
+  EXPECT_NEAR(z.slope, -1.0 / 2.25, 1e-12);
+  // Two points on each side of the change (3.0 | 3.5): 2.5, 3.0, 3.5, 4.0.
+  EXPECT_EQ(z.count, 4u);
+  EXPECT_DOUBLE_EQ(z.x_first, 2.5);
+  EXPECT_DOUBLE_EQ(z.x_last, 4.0);
+  // Equal sigma, x symmetric about x0: var(x0) = s^2 / (N c1^2).
+  EXPECT_NEAR(z.x0_err, 0.02 / std::sqrt(4.0) * 2.25, 1e-12);
+  // The first sign change overall is the noise at x = 0.
+  EXPECT_LT(gs::fit_zero_crossing_around_sign_change(x, y, s, 2).x0, 0.5);
+}
+
+TEST(ZeroCrossing, AfterTheMaximumWindowStopsAtTheMaximum) {
+  // The fall comes right after the maximum: the window holds no point of
+  // the rising side.
+  const std::vector<double> x = {0.5, 1.0, 1.5, 2.0, 2.5}, y = {0.5, 0.8, 1.0, -0.5, -2.0},
+                            s(5, 0.1);
+  const auto z = gs::fit_zero_crossing_after_max(x, y, s, 2);
+  EXPECT_EQ(z.first, 2u);
+  EXPECT_EQ(z.count, 3u);
+  EXPECT_DOUBLE_EQ(z.x_first, 1.5);
+}
+
+TEST(ZeroCrossing, AfterTheMaximumThrowsWithoutAFall) {
+  // Negative before the maximum, positive after it: no reversal.
+  const std::vector<double> x = {0, 1, 2, 3}, y = {-0.5, 0.5, 1.0, 0.7}, s(4, 0.1);
+  EXPECT_THROW(gs::fit_zero_crossing_after_max(x, y, s, 2), gs::NoSignChange);
+}
+
+TEST(PeakFit, OpeningUpwardsIsNoMaximum) {
+  const std::vector<double> x = {0, 1, 2, 3, 4}, y = {4, 1, 0, 1, 4}, s(5, 0.1);
+  EXPECT_THROW(gs::fit_parabola_peak(x, y, s), gs::NoMaximum);
+  const auto p = gs::fit_parabola_peak_around_max(std::vector<double>{0, 1, 2, 3, 4, 5, 6},
+                                                  std::vector<double>{0, 1, 1.8, 2, 1.8, 1, 0},
+                                                  std::vector<double>(7, 0.1), 1);
+  EXPECT_DOUBLE_EQ(p.x_first, 2.0);  // the window 2, 3, 4 about the maximum at 3
+  EXPECT_DOUBLE_EQ(p.x_last, 4.0);
+  EXPECT_NEAR(p.x_max, 3.0, 1e-12);
+}
