@@ -3,15 +3,7 @@
 // This command finds the script and a python3 that has matplotlib, passes
 // its own executable (for `granlift theory` curves) and returns the script's
 // exit status: 0 written/skipped, 1 a figure failed, 2 bad input.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -21,12 +13,11 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "study/process.hpp"
 
 #ifndef GRANLIFT_SOURCE_DIR
 #define GRANLIFT_SOURCE_DIR "."
 #endif
-
-extern char** environ;
 
 namespace granlift::cli {
 namespace {
@@ -69,31 +60,6 @@ CLI::Validator format_list_check() {
       "LIST of png,pdf,svg");
 }
 
-// Runs argv; returns the exit status (128 + signal if killed, -1 if it could
-// not start). `quiet` sends the child's output to /dev/null.
-int run_process(const std::vector<std::string>& args, bool quiet) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  }
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
-}
-
 // A python3 that imports matplotlib and numpy: $GRANLIFT_PYTHON if set,
 // else /usr/bin/python3 (Debian's, with python3-matplotlib), else python3
 // on PATH (which may be a pyenv shim without matplotlib).
@@ -106,15 +72,16 @@ std::string find_python(std::string& tried) {
   }
   for (const auto& py : candidates) {
     tried += (tried.empty() ? "" : ", ") + py;
-    if (run_process({py, "-c", "import matplotlib, numpy"}, true) == 0) return py;
+    study::ProcessSpec check;
+    check.argv = {py, "-c", "import matplotlib, numpy"};
+    check.discard_output = true;
+    try {
+      if (study::run_process(check).succeeded()) return py;
+    } catch (const study::ProcessError&) {
+      // Not installed there: try the next.
+    }
   }
   return {};
-}
-
-std::string self_executable() {
-  std::error_code ec;
-  auto p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string{} : p.string();
 }
 
 fs::path python_dir() {
@@ -150,18 +117,24 @@ int run_figures(const FiguresOptions& o) {
   std::vector<std::string> args = {py, "-u", script.string(), o.dir, "--format", o.formats};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.only.empty()) args.insert(args.end(), {"--only", o.only});
-  if (const auto self = self_executable(); !self.empty()) {
-    args.insert(args.end(), {"--granlift", self});
+  if (const auto self = study::self_executable(); !self.empty()) {
+    args.insert(args.end(), {"--granlift", self.string()});
   }
-  ::setenv("MPLBACKEND", "Agg", 1);
+  study::ProcessSpec script_run;
+  script_run.argv = std::move(args);
+  script_run.env = {{"MPLBACKEND", "Agg"}};  // no display needed
   std::cout.flush();
-  const int rc = run_process(args, false);
-  if (rc < 0) {
-    std::cerr << "granlift figures: error: could not run " << py << ": " << std::strerror(errno)
-              << "\n";
+  try {
+    const auto exit = study::run_process(script_run);
+    if (exit.how == study::ProcessExit::How::Lost) {
+      std::cerr << "granlift figures: error: lost track of " << py << "\n";
+      return 1;
+    }
+    return exit.shell_status();
+  } catch (const study::ProcessError& e) {
+    std::cerr << "granlift figures: error: could not run " << py << ": " << e.what() << "\n";
     return 1;
   }
-  return rc;
 }
 
 }  // namespace

@@ -7,6 +7,9 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "study/cost.hpp"
+#include "study/dry_run.hpp"
+#include "study/gather.hpp"
 #include "study/study.hpp"
 #include "study/sweep.hpp"
 
@@ -70,7 +73,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       std::cerr << fmt::format("[sweep] wrote {}/results.csv: {} rows, {} with results\n", a->out,
                                g.rows, g.done);
       ctx.exit_code = failed > 0 ? 1 : 0;
-    } catch (const study::StudyError& e) {
+    } catch (const std::exception& e) {  // StudyError, or a file that cannot be written
       std::cerr << "granlift sweep: error: " << e.what() << "\n";
       ctx.exit_code = 1;
     }

@@ -1,8 +1,7 @@
 #pragma once
 // Studies: a TOML file that expands into many granlift cases (grids or
-// one-at-a-time variations around a base case, in named groups), their
-// stable names, and cost estimates. See docs/studies.md for the file layout.
-#include <cstdint>
+// one-at-a-time variations around a base case, in named groups) and their
+// stable names. See docs/studies.md for the file layout.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -47,21 +46,5 @@ Study parse_study(const std::string& toml_text, const std::string& source,
 std::string case_name(const io::CaseSpec& c);
 // FNV-1a 64-bit hash of the resolved case (run.threads excluded), 8 hex digits.
 std::string case_hash(const io::CaseSpec& c);
-
-// Cost of one case at a nominal speed (docs/studies.md gives the formulas).
-struct CostEstimate {
-  double bed_particles = 0;    // phi (V_box - V_intruder) / (pi <d^3> / 6)
-  double wall_particles = 0;   // 2 l_x l_y / d^2
-  double particles = 0;        // bed + wall + 1 (the intruder)
-  double steps = 0;            // (pressure + settle + measure time) / dt
-  double particle_steps = 0;   // particles * steps
-  double seconds = 0;          // particle_steps / rate
-};
-inline constexpr double kPackingFraction = 0.58;
-inline constexpr double kDefaultRate = 2e6;  // particle-steps per second
-CostEstimate estimate_cost(const io::CaseSpec& c, double rate = kDefaultRate);
-
-// "1h 02m 05s" / "3m 12s" / "45s".
-std::string format_duration(double seconds);
 
 }  // namespace granlift::study

@@ -1,14 +1,14 @@
 #pragma once
 // Running a study: one `granlift run` process per case, at most `jobs` at a
-// time, skipping finished cases and resuming checkpointed ones; then
-// gathering every DIR/cases/*/summary.json into DIR/results.csv.
+// time, skipping finished cases and resuming checkpointed ones. Each case
+// lives in DIR/cases/<name>/ (case.toml, log.txt, checkpoint.bin,
+// summary.json, failed.txt).
 #include <filesystem>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "study/cost.hpp"
 #include "study/study.hpp"
 
 namespace granlift::study {
@@ -46,30 +46,8 @@ int threads_for(const io::CaseSpec& c, int total_cores, int jobs);
 // StudyError if DIR cannot be used (e.g. another sweep holds its lock).
 SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream& progress);
 
-// The dry-run table: name, overrides, particles, steps, particle-steps and
-// estimated time per case, and the total. With `out_dir` (a sweep's DIR),
-// also each case's status there and what is left to run.
-void print_dry_run(const Study& study, double rate, std::ostream& out,
-                   const std::filesystem::path& out_dir = {});
-
-// Flattens nested objects to "a.b.c" -> scalar; arrays become their JSON
-// text in one cell.
-void flatten(const nlohmann::json& j, const std::string& prefix,
-             std::vector<std::pair<std::string, nlohmann::json>>& out);
-
 // Status of one case directory: "done" (summary.json), "failed" (the last
 // run failed), "incomplete" (checkpoint, no summary), "pending".
 std::string case_status(const std::filesystem::path& case_dir);
-
-struct GatherReport {
-  int rows = 0;
-  int done = 0;
-  std::vector<std::string> problems;  // unreadable summaries etc.
-};
-// Reads DIR/cases/*/summary.json (and case.toml where there is no summary)
-// and writes DIR/results.csv: name, status, groups, case.* columns in
-// case-file order, then every other summary quantity (sorted); union over
-// all cases, missing values empty. `study` (may be null) supplies groups.
-GatherReport gather(const std::filesystem::path& out_dir, const Study* study);
 
 }  // namespace granlift::study

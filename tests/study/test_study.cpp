@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "study/cost.hpp"
 #include "study/study.hpp"
 
 namespace fs = std::filesystem;

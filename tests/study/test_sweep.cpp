@@ -15,6 +15,9 @@
 #include <sstream>
 #include <thread>
 
+#include "study/cost.hpp"
+#include "study/dry_run.hpp"
+#include "study/gather.hpp"
 #include "study/sweep.hpp"
 
 namespace fs = std::filesystem;

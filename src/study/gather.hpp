@@ -1,0 +1,36 @@
+#pragma once
+// Gathering a sweep: every DIR/cases/*/summary.json into DIR/results.csv
+// (docs/studies.md).
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "study/study.hpp"
+
+namespace granlift::study {
+
+// Flattens nested objects to "a.b.c" -> scalar; arrays become their JSON
+// text in one cell.
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, nlohmann::json>>& out);
+
+// One CSV field: the text bare, or double-quoted (quotes doubled) when it
+// holds a comma, quote or line break (RFC 4180).
+std::string csv_field(std::string_view text);
+
+struct GatherReport {
+  int rows = 0;
+  int done = 0;
+  std::vector<std::string> problems;  // unreadable summaries etc.
+};
+// Reads DIR/cases/*/summary.json (and case.toml where there is no summary)
+// and writes DIR/results.csv: name, status, groups, case.* columns in
+// case-file order, then every other summary quantity (sorted); union over
+// all cases, missing values empty. `study` (may be null) supplies groups.
+GatherReport gather(const std::filesystem::path& out_dir, const Study* study);
+
+}  // namespace granlift::study
