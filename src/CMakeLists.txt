@@ -40,7 +40,7 @@ granlift_part(io DEPS granlift_theory granlift_core tomlplusplus::tomlplusplus)
 granlift_part(measure DEPS granlift_core granlift_stats granlift_contact granlift_neighbor granlift_io)
 granlift_part(cell DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_measure granlift_io granlift_stats granlift_theory)
-granlift_part(study DEPS granlift_io granlift_theory)
+granlift_part(study DEPS granlift_io granlift_stats granlift_theory)
 if(GRANLIFT_FLUID)
   find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
   find_library(UMFPACK_LIBRARY umfpack REQUIRED)

@@ -31,7 +31,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   auto* cmd = app.add_subcommand(
       "sweep",
       "Run a study: every case of STUDY.toml as a separate `granlift run` in DIR/cases/<name>/, "
-      "then gather DIR/results.csv");
+      "then gather DIR/results.csv and DIR/fits.csv");
   cmd->add_option("study", a->study, "study file (TOML; see docs/studies.md)")->required();
   cmd->add_option("--out", a->out, "output directory DIR (required unless --dry-run)");
   cmd->add_option("--jobs", a->jobs, "cases run at once (each gets cores/jobs threads)")
@@ -39,7 +39,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   auto* dry = cmd->add_flag("--dry-run", a->dry_run,
                             "list the cases with their estimated cost; run nothing");
   auto* gat = cmd->add_flag("--gather-only", a->gather_only,
-                            "only (re)write DIR/results.csv from DIR/cases/*/summary.json");
+                            "only (re)write DIR/results.csv and DIR/fits.csv from "
+                            "DIR/cases/*/summary.json");
   dry->excludes(gat);
   cmd->add_option("--rate", a->rate,
                   "nominal speed for cost estimates, particle-steps/s per run (default 2e6)")
@@ -72,6 +73,11 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       for (const auto& p : g.problems) std::cerr << "granlift sweep: warning: " << p << "\n";
       std::cerr << fmt::format("[sweep] wrote {}/results.csv: {} rows, {} with results\n", a->out,
                                g.rows, g.done);
+      std::cerr << fmt::format("[sweep] wrote {}/fits.csv: {} data sets{}\n", a->out, g.fit_sets,
+                               g.fit_left_out > 0
+                                   ? fmt::format(" ({} finished runs without scaled lift and "
+                                                 "slip left out)", g.fit_left_out)
+                                   : std::string());
       ctx.exit_code = failed > 0 ? 1 : 0;
     } catch (const std::exception& e) {  // StudyError, or a file that cannot be written
       std::cerr << "granlift sweep: error: " << e.what() << "\n";

@@ -1,4 +1,4 @@
-// Gathering a sweep directory into results.csv.
+// Gathering a sweep directory into results.csv and fits.csv.
 #include "study/gather.hpp"
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "io/atomic_file.hpp"
+#include "study/lift_fits.hpp"
 #include "study/sweep.hpp"
 
 namespace granlift::study {
@@ -74,6 +75,7 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
   };
   std::vector<Row> rows;
   std::set<std::string> columns;
+  std::vector<std::pair<LiftSetKey, LiftPoint>> points;  // the done runs, for fits.csv
   for (const auto& d : dirs) {
     Row row;
     const std::string name = d.filename().string();
@@ -85,6 +87,8 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
         doc = nlohmann::json::parse(in);
         if (!doc.is_object()) throw std::runtime_error("not a JSON object");
         ++rep.done;
+        if (auto p = lift_point(name, doc)) points.push_back(std::move(*p));
+        else ++rep.fit_left_out;
       } catch (const std::exception& e) {
         rep.problems.push_back(fmt::format("{}: {}", (d / "summary.json").string(), e.what()));
         status = "invalid";
@@ -133,6 +137,11 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
   }
   io::write_file_atomically((out_dir / "results.csv").string(), csv);
   rep.rows = static_cast<int>(rows.size());
+
+  auto sets = lift_sets(std::move(points));
+  io::write_file_atomically((out_dir / "fits.csv").string(), fits_csv(sets));
+  io::write_file_atomically((out_dir / "fits.units.json").string(), fits_units().dump(2) + "\n");
+  rep.fit_sets = static_cast<int>(sets.size());
   return rep;
 }
 

@@ -139,6 +139,8 @@ TEST(SweepCli, RunsGathersAndGatherOnlyRewritesResults) {
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_HAS(r.out, "3/3 done");
   EXPECT_HAS(r.out, "results.csv: 3 rows, 3 with results");
+  // The stand-in's summaries have no scaled lift: no data sets to fit.
+  EXPECT_HAS(r.out, "fits.csv: 0 data sets (3 finished runs without scaled lift and slip left out)");
   auto rows = read_lines(out / "results.csv");
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].rfind("name,status,groups,", 0), 0u);
@@ -206,6 +208,16 @@ values = [0, 1]
   EXPECT_HAS(rows[0], "measure.lift.mean");
   EXPECT_HAS(rows[1], ",done,");
   EXPECT_HAS(rows[2], ",done,");
+  // One data set (the two slips of the R = 1 curve); one positive slip (and
+  // 2 samples, too few for a standard error) is too few for either fit.
+  EXPECT_HAS(r.out, "fits.csv: 1 data sets");
+  const auto fits = read_lines(dir / "o" / "fits.csv");
+  ASSERT_EQ(fits.size(), 2u);
+  EXPECT_EQ(fits[0].rfind("set,shear_rate,pressure,size_ratio,motion,rotation,", 0), 0u) << fits[0];
+  EXPECT_EQ(fits[1].rfind("g5_P1000_R1_fixed_none_w0,5,1000,1,fixed,none,0,", 0), 0u) << fits[1];
+  EXPECT_HAS(fits[1], ",2,,,,,,,,,,,");
+  EXPECT_HAS(fits[1], "fewer than 3 points for the parabola; fewer than 2 points for the line");
+  EXPECT_TRUE(fs::exists(dir / "o" / "fits.units.json"));
 }
 
 TEST(SweepCli, KillTheSweepThenRestartIt) {
