@@ -184,7 +184,7 @@ MeanEstimate mean_with_error(std::span<const double> x) {
     return est;
   }
 
-  // Cut-off search (physics-methods §1 steps 3-4, "first" rule). r_k is
+  // Cut-off search (docs/statistics.md, Method steps 3-4, "first" rule). r_k is
   // computed lag by lag with direct sums while that is cheap; if the series
   // stays correlated beyond kDirectLags, all lags come from one FFT.
   constexpr std::size_t kDirectLags = 128;
@@ -210,7 +210,7 @@ MeanEstimate mean_with_error(std::span<const double> x) {
   }
   est.cutoff_lag = r.size();
 
-  // g = 1 + (2/n) sum_{k=1}^{n_c} (n-k) r_k (physics-methods §1 step 5).
+  // g = 1 + (2/n) sum_{k=1}^{n_c} (n-k) r_k (docs/statistics.md, Method step 5).
   double g = 1.0;
   for (std::size_t k = 1; k <= r.size(); ++k) {
     g += 2.0 / nd * (nd - static_cast<double>(k)) * r[k - 1];

@@ -5,7 +5,7 @@
 // correlations (zhang2006calculation)": N. F. Zhang, Metrologia 43 (2006)
 // S276. The series is treated as MA(n_c): the sample autocorrelation r_k is
 // kept up to the cut-off lag n_c given by the Bartlett band, and the variance
-// of the mean is inflated by g (physics-methods §1). Flyvbjerg–Petersen
+// of the mean is inflated by g (docs/statistics.md, Method). Flyvbjerg–Petersen
 // blocking (J. Chem. Phys. 91, 461, 1989) is computed alongside as an
 // independent cross-check and as the fallback when g <= 0.
 #include <cstddef>
@@ -38,7 +38,7 @@ struct BlockingResult {
 // `converged` is false. Requires n >= 2.
 BlockingResult blocking_sem(std::span<const double> x);
 
-// Sample autocorrelation r_k, k = 1..max_lag (physics-methods §1 step 2):
+// Sample autocorrelation r_k, k = 1..max_lag (docs/statistics.md, Method step 2):
 // r_k = sum_{t<n-k} (x_t - m)(x_{t+k} - m) / sum_t (x_t - m)^2.
 // Direct sums, O(n max_lag). A constant series gives r_k = 0.
 std::vector<double> autocorrelation(std::span<const double> x, std::size_t max_lag);
@@ -59,9 +59,9 @@ struct MeanEstimate {
   bool g_fallback = false;    // g_zhang <= 0: g taken from blocking (or 1)
 };
 
-// Zhang (2006) as physics-methods §1 prescribes, with the "first in-band lag"
-// cut-off rule (the literal "largest significant lag" rule picks up spurious
-// lags near n/4 on long series; §1 pitfall):
+// Zhang (2006) with the "first in-band lag" cut-off rule (the literal
+// "largest significant lag" rule picks up spurious lags near n/4 on long
+// series; docs/statistics.md, Method):
 //   sigma_k = sqrt((1 + 2 sum_{j<k} r_j^2)/n); n_c = (first k with
 //   |r_k| <= 1.96 sigma_k) - 1, capped at floor(n/4);
 //   g = 1 + (2/n) sum_{k=1}^{n_c} (n-k) r_k.

@@ -1,5 +1,5 @@
-// Zhang (2006) SE of a correlated mean: hand-checked series of
-// physics-methods §1 and AR(1) series of known variance of the mean.
+// Zhang (2006) SE of a correlated mean: hand-checked series (the table in
+// docs/statistics.md) and AR(1) series of known variance of the mean.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,7 +58,7 @@ void expect_table_row(const std::vector<double>& x, const Expected& e) {
 
 }  // namespace
 
-// physics-methods §1 unit-test table.
+// The hand-checked table of docs/statistics.md, Validation.
 TEST(ZhangSE, Ramp1To12) {
   std::vector<double> x;
   for (int i = 1; i <= 12; ++i) x.push_back(i);
@@ -109,8 +109,8 @@ TEST(ZhangSE, RejectsShortAndNonFinite) {
   }
 }
 
-// (1,-1)x12: lags 1..3 are significant and alternate, g = -0.6875 [python
-// re-implementation of §1]; the guard must take over.
+// (1,-1)x12: lags 1..3 are significant and alternate, g = -0.6875 (from a separate
+// implementation of the Method steps); the guard must take over.
 TEST(ZhangSE, NegativeGFallsBack) {
   std::vector<double> x;
   for (int i = 0; i < 12; ++i) {
@@ -140,8 +140,8 @@ TEST(Autocorrelation, FftMatchesDirectSums) {
 // Many AR(1) realisations: the average estimated SE must match the
 // empirical SD of the realised means, and the asymptotic
 // sigma_e/(1-phi)/sqrt(n) = sigma_x/sqrt(n) sqrt((1+phi)/(1-phi)).
-// §1 reports 0.0310 vs 0.0310 (phi = 0.5) and 0.151 vs 0.161 (phi = 0.9) at
-// n = 4000 with 400 realisations; tolerances below allow for the SD of a
+// At n = 4000 with 400 realisations the SE is 0.0310 against 0.0310
+// (phi = 0.5) and 0.151 against 0.161 (phi = 0.9); tolerances below allow for the SD of a
 // 400-sample SD (3.5%) plus the known small-sample bias at phi = 0.9.
 struct Ar1Case {
   double phi, tol_empirical, tol_blocking;
@@ -169,7 +169,7 @@ TEST_P(Ar1Test, MeanSeMatchesEmpiricalAndAsymptotic) {
   const double asym = 1.0 / (1.0 - phi) / std::sqrt(static_cast<double>(n));
   std::printf("phi=%.2f  mean SE %.5f  blocking %.5f  empirical SD %.5f  asymptotic %.5f\n", phi,
               se_mean, blk_mean, sd_emp, asym);
-  EXPECT_EQ(fallbacks, 0);  // the "first" rule never needs the guard (§1)
+  EXPECT_EQ(fallbacks, 0);  // the "first" rule never needs the guard
   EXPECT_NEAR(se_mean / sd_emp, 1.0, tol) << "SE " << se_mean << " empirical " << sd_emp;
   EXPECT_NEAR(se_mean / asym, 1.0, tol) << "SE " << se_mean << " asymptotic " << asym;
   EXPECT_NEAR(blk_mean / asym, 1.0, tol_blk) << "blocking " << blk_mean << " asymptotic " << asym;

@@ -288,7 +288,7 @@ TEST(StudyCost, MatchesTheDocumentedFormula) {
   EXPECT_NEAR(e.steps, 8.0 / 1e-5, 1e-6);
   EXPECT_NEAR(e.particle_steps, e.particles * e.steps, 1);
   EXPECT_NEAR(e.seconds, e.particle_steps / 2e6, 1e-6);
-  // The paper's 5000-350000 particles for R = 1..4 (physics-methods: 6e3 .. 3.8e5).
+  // The paper's 5000-350000 particles for R = 1..4 (the estimate: 6.1e3 .. 3.8e5).
   c.intruder.size_ratio = 1;
   EXPECT_NEAR(st::estimate_cost(c).particles, 6.1e3, 0.2e3);
   c.intruder.size_ratio = 4;
