@@ -1,12 +1,7 @@
 // `granlift report STUDY_DIR --out report.html`: the paper's claims
 // (examples/paper-claims.toml) judged against a study directory, as a
 // self-contained HTML page and a Markdown version beside it (docs/report.md).
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -21,13 +16,12 @@
 #include "report/claims.hpp"
 #include "report/evaluate.hpp"
 #include "report/render.hpp"
+#include "study/process.hpp"
 #include "study/study.hpp"
 
 #ifndef GRANLIFT_SOURCE_DIR
 #define GRANLIFT_SOURCE_DIR "."
 #endif
-
-extern char** environ;
 
 namespace granlift::cli {
 namespace {
@@ -43,29 +37,19 @@ struct ReportOptions {
   bool no_figures = false;
 };
 
-// Runs `granlift figures DIR --out FIGDIR --format png` (output to /dev/null);
+// Runs `granlift figures DIR --out FIGDIR --format png` (output discarded);
 // returns its exit status, -1 if it could not start.
 int draw_figures(const fs::path& dir, const fs::path& figdir) {
-  std::error_code ec;
-  const auto self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return -1;
-  std::vector<std::string> args{self.string(), "figures", dir.string(), "--out", figdir.string(),
-                                "--format", "png"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto self = study::self_executable();
+  if (self.empty()) return -1;
+  study::ProcessSpec spec;
+  spec.argv = {self.string(), "figures", dir.string(), "--out", figdir.string(), "--format", "png"};
+  spec.discard_output = true;
+  try {
+    return study::run_process(spec).shell_status();
+  } catch (const study::ProcessError&) {
+    return -1;
+  }
 }
 
 int run_report(const ReportOptions& o) {
