@@ -13,7 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include "io/case.hpp"
-#include "study/sweep.hpp"
+#include "study/cost.hpp"
+#include "study/gather.hpp"
+#include "study/study.hpp"
+#include "study/study_file.hpp"
 #include "theory/fluid_lift.hpp"
 
 namespace granlift::report {
