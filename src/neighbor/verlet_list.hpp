@@ -7,6 +7,10 @@
 // Pairs that involve an intruder go to a separate, explicit list: the
 // intruder is large (it would force a coarse cell grid on everybody) and its
 // contacts are measured individually.
+//
+// Parts: the cell grid (cell_grid.hpp), the history carried across
+// rebuilds (contact_history.hpp), the rebuild criterion
+// (rebuild_criterion.hpp); the build's steps in verlet_list.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -15,6 +19,10 @@
 #include "core/particles.hpp"
 
 namespace granlift::neighbor {
+
+struct CellGrid;      // cell_grid.hpp
+struct CellBins;
+struct HistoryCarry;  // contact_history.hpp
 
 struct NeighborSettings {
   double skin = 5e-4;  // m: pairs closer than r_i + r_j + skin are listed
@@ -35,9 +43,10 @@ struct NeighborSettings {
   // displacements since the last selection could have brought an unlisted
   // pair into contact; the cell search is redone only once they could have
   // brought an unlisted candidate within contact_skin. The force sweep
-  // goes over the contact list only: in a dense bed ~40 % of the pairs
-  // within a 0.05 d skin do not touch, and half of those are not within
-  // 0.012 d either. 0: one level, the cell search's list is the contact list.
+  // goes over the contact list only: in a dense bed many of the pairs
+  // within a skin wide enough for infrequent cell searches do not touch
+  // (docs/performance.md). 0: one level, the cell search's list is the
+  // contact list.
   double contact_skin = 0.0;  // m
 };
 
@@ -104,26 +113,19 @@ class VerletList {
 
  private:
   NeighborSettings settings_;
+  // The steps of build(): the last build's history set aside (its lists
+  // swapped out, or exported by tag; contact_history.cpp), the cell search
+  // for the bulk candidates, and the intruders' pairs.
+  HistoryCarry carry_history(const Particles& p);
+  void search_candidates(const Particles& p, const Box& box, const CellGrid& grid,
+                         const CellBins& bins, bool cell_ordered);
+  void search_intruder_pairs(const Particles& p, const Box& box, const CellGrid& grid,
+                             const CellBins& bins, double rmax_all);
   // Selects the contact list from the candidates (or takes them all, one
   // level); `carry(i, j, k, xi)` gives the history of new pair (i, j),
   // candidate k.
   template <class Carry>
   void select_contacts(const Particles& p, const Box& box, bool take_all, const Carry& carry);
-  // The two largest displacements (m) relative to the streaming flow since
-  // reference positions r0 taken `dt` seconds ago (bulk_only: intruders
-  // left out).
-  struct Top2 {
-    double a1, a2;
-  };
-  Top2 displacements(const Particles& p, const std::vector<double>& x0,
-                     const std::vector<double>& y0, const std::vector<double>& z0, double dt,
-                     bool bulk_only) const;
-  // The displacement criterion: could some pair of separation up to
-  // `cutoff` have closed by `margin` in `dt`, given the top two?
-  bool closes(Top2 m, double dt, double cutoff, double margin) const;
-  // The two largest intruder displacements since the cell search, `dt` ago.
-  Top2 intruder_displacements(const Particles& p, double dt) const;
-  static Top2 merge(Top2 a, Top2 b);
   std::vector<std::uint32_t> cand_first_, cand_partner_;  // the candidates (CSR), two-level
   std::vector<std::uint32_t> cand_of_;  // candidate index of each contact-list pair, two-level
   // Scratch of the selection, kept between calls (no allocation per step).
@@ -135,7 +137,8 @@ class VerletList {
   std::vector<double> x1_, y1_, z1_;  // positions at the selection, two-level
   double select_time_ = 0.0;
   std::size_t selections_ = 0;
-  std::vector<std::uint32_t> tags_;  // p.tag at the last build: history is carried by index if unchanged
+  // p.tag at the last build: the history is carried by index if unchanged.
+  std::vector<std::uint32_t> tags_;
   double build_time_ = 0.0;
   double max_pair_cutoff_ = 0.0;   // m: largest listed pair separation (intruders included)
   double bulk_pair_cutoff_ = 0.0;  // m: the same for bulk pairs
