@@ -2,15 +2,13 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include "core/threads.hpp"
 
-#include <algorithm>
-#include <array>
-
 namespace granlift::contact {
-
 
 namespace {
 
@@ -27,9 +25,8 @@ struct ChunkForces {
 };
 
 // The law's inputs for a chunk's pairs, one array per field, so that the
-// vectorised law reads them with plain vector loads: gathering by index
-// inside the vectorised loop (element loads, inserts and the index
-// bookkeeping) was about half of the law's time.
+// vectorised law reads them with plain vector loads instead of gathering
+// them by index (element loads, inserts and index bookkeeping).
 struct ChunkState {
   alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], ri[kChunk], rj[kChunk];
   alignas(64) double vx[kChunk], vy[kChunk], vz[kChunk];
@@ -49,10 +46,9 @@ struct ChunkState {
 };
 
 // Pair by pair, the owner's state read again for each (L1 hits): a loop
-// over owner runs, reading it once per owner, was faster at R = 1 but its
-// exit branch, mispredicted once per owner, serialised the partners' cache
-// misses at R = 3. Kept scalar: vectorised, this is the element-load
-// gather again.
+// over each owner's run of pairs mispredicts its exit once per owner, which
+// serialises the partners' cache misses in large systems. Scalar:
+// vectorised, this loop is the element-load gather again.
 __attribute__((optimize("no-tree-vectorize"))) void pack_chunk(
     const Particles& p, const MinimumImage& image, const std::uint32_t* own,
     const std::uint32_t* par, std::uint32_t m, ChunkState& cs) {
@@ -100,8 +96,8 @@ void chunk_general(const Particles& p, neighbor::VerletList& list, const Materia
 
 // The pair streams (history, read and written; owner and partner indices)
 // are a large share of a step's memory traffic and, once the list outgrows
-// the caches, the law stalled on them (perf at R = 3): they are prefetched
-// a few chunks ahead, one request per cache line.
+// the caches, the law stalls on them: they are prefetched a few chunks
+// ahead, one request per cache line.
 constexpr std::uint32_t kPrefetchChunks = 2;
 void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint32_t k1) {
   if (k >= k1) return;
@@ -118,8 +114,8 @@ void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint
 
 // The leading edge of the partner stream: a particle's data is first read
 // (and its force sums first written) as the partner of an owner about one
-// layer of cells earlier. At R = 3 these first touches miss the caches;
-// they are prefetched a little ahead of the furthest partner so far
+// layer of cells earlier. In large systems these first touches miss the
+// caches; they are prefetched a little ahead of the furthest partner so far
 // (`reach`: one past it, VerletList::reach).
 constexpr std::uint32_t kFrontLead = 64;  // particles
 struct FrontPrefetch {
@@ -148,10 +144,8 @@ struct Sink {
 
 // Pair forces of bulk pairs [k0, k1), added to `sink`, except that partners
 // j >= `hi` go to `far` (element j - hi): a thread owns the particles below
-// hi. Consecutive pairs share their first particle (the list is sorted by
-// it), whose sums are kept in registers meanwhile; every sum is still taken
-// in pair order.
-// With kFar false every partner is below hi (one thread owns all).
+// hi; every sum is taken in pair order. With kFar false every partner is
+// below hi (one thread owns all).
 // Particles [from, hi) are handed to `finish` (if set) as soon as their sums
 // are complete: all their pairs lie in [k0, k1) and every pair of an owner
 // at or below a particle is done once the sweep has passed that owner.
@@ -188,10 +182,10 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
     else chunk_general(p, list, materials, dt, c0, m, state, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
-    // Both particles' sums are read, added to and stored back pair by pair
-    // (each particle's sum still in pair order). Holding the owner's sums
-    // in registers over its run of pairs cost a mispredicted loop exit per
-    // owner (runs are 2-3 pairs long): more than the stores it saved.
+    // Both particles' sums are read, added to and stored back pair by pair:
+    // holding the owner's sums in registers over its run of pairs (2-3
+    // pairs long) costs a mispredicted loop exit per owner, more than the
+    // stores it saves.
     for (std::uint32_t q = 0; q < m; ++q) {
       const std::uint32_t i = own[q], j = par[q];
       const double fx = chunk.fx[q], fy = chunk.fy[q], fz = chunk.fz[q];
@@ -217,13 +211,11 @@ void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
 // a region of 1/T of the pairs: one large block, then kSmallPerThread small
 // ones holding kSmallShare of it. A thread sweeps its own region forward,
 // then takes the small blocks still left in the others' from their ends
-// backward. The two vCPUs of the bench machine differ by up to 15-20 % and
-// the host takes part of one at times: with one fixed block per thread the
-// slower core set every step's length; with these, the faster core takes
-// over the slower one's last blocks. When the cores are equal each thread
-// sweeps just its own region, in order (claiming blocks in turn from one
-// queue instead mixed the last blocks' particles between the cores and lost
-// 10 % at R = 1: docs/performance.md, 2026-12-18 fourth part). Blocks are
+// backward: when one core is slower (or shared with the host) the faster
+// one takes over its last blocks instead of waiting. When the cores are
+// equal each thread sweeps just its own region, in order, so that its
+// particles stay in its caches (one shared queue of blocks mixes the last
+// blocks' particles between the cores: docs/performance.md). Blocks are
 // cut by the list alone and each block's sums are self-contained (its own
 // particles direct, later ones to its buffer, buffers added in block
 // order), so the result does not depend on which thread sweeps which
@@ -284,13 +276,13 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
   // later blocks: those go to the block's buffer over the band [hi, reach),
   // which the spatial sort keeps to about one layer of cells. The buffers
   // are then added in block order: bitwise reproducible for a thread count.
-  // Blocks are cut by pair counts, not particle counts: the pair work is what
-  // is split (equal particle blocks left one thread 20 % more pairs at R = 1
-  // and the other waiting). They depend on the list and the thread count
-  // only: reproducible. Set before the parallel region (no extra barrier per
-  // step). Threads take blocks as they become free (block_start), so the
-  // result stands whoever sweeps which, and if the runtime grants fewer
-  // threads (their regions are taken by the others).
+  // Blocks are cut by pair counts, not particle counts: the pair work is
+  // what is split (equal particle blocks do not hold equal pair work). They
+  // depend on the list and the thread count only: reproducible. Set before
+  // the parallel region (no extra barrier per step). Threads take blocks as
+  // they become free (block_start), so the result stands whoever sweeps
+  // which, and if the runtime grants fewer threads (their regions are taken
+  // by the others).
   const int blocks = kBlocksPerThread * nthreads;
   if (static_cast<int>(buffers_.size()) != blocks) buffers_.assign(blocks, {});
   band_.assign(blocks, 0);
@@ -354,10 +346,9 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     }
 #pragma omp barrier
     // Each block then completes its own head, on the thread that swept it
-    // (so that its particles' state stays in that core's caches: finished
-    // by one thread for all, the heads and walls went back and forth
-    // between the cores every step): the sums that earlier blocks buffered
-    // for its particles, in block order, then the particles it deferred.
+    // (so that its particles' state stays in that core's caches): the sums
+    // that earlier blocks buffered for its particles, in block order, then
+    // the particles it deferred.
     // Bands end at or below reach_ of every later block (reach is a prefix
     // max), so a block's adds and finishes touch only its own particles.
     for (int q = 0; q < blocks; ++q) {
@@ -387,35 +378,5 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     }
   }
 }
-
-void ReferenceForces::compute(Particles& p, const Box& box, const MaterialTable& materials,
-                              double dt) {
-  const std::size_t n = p.size();
-  std::vector<std::pair<Key, std::array<double, 3>>> next;
-  PairForce f;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      if (p.tag[i] >= p.tag[j]) continue;  // each pair once, i = lower tag
-      if (p.inv_mass_contact[i] == 0.0 && p.inv_mass_contact[j] == 0.0) continue;
-      const PairState s = pair_state(p, box, i, j);
-      if (!in_contact(s)) continue;  // history stays 0
-      const Key key{p.tag[i], p.tag[j]};
-      auto it = std::lower_bound(history_.begin(), history_.end(), key,
-                                 [](const auto& e, const Key& k) { return e.first < k; });
-      std::array<double, 3> xi{0.0, 0.0, 0.0};
-      if (it != history_.end() && !(key < it->first) && !(it->first < key)) xi = it->second;
-      if (!hertz_mindlin(s, materials.pair(p.material[i], p.material[j]), dt, xi.data(), f))
-        continue;
-      p.fx[i] += f.fx; p.fy[i] += f.fy; p.fz[i] += f.fz;
-      p.tx[i] += f.tix; p.ty[i] += f.tiy; p.tz[i] += f.tiz;
-      p.fx[j] -= f.fx; p.fy[j] -= f.fy; p.fz[j] -= f.fz;
-      p.tx[j] += f.tjx; p.ty[j] += f.tjy; p.tz[j] += f.tjz;
-      next.push_back({key, xi});
-    }
-  std::sort(next.begin(), next.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  history_.swap(next);
-}
-
-std::size_t ReferenceForces::contacts() const { return history_.size(); }
 
 }  // namespace granlift::contact

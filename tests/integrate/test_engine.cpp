@@ -13,6 +13,7 @@
 
 #include "../common/random_packing.hpp"
 #include "contact/pair_forces.hpp"
+#include "contact/reference_forces.hpp"
 #include "core/threads.hpp"
 #include "integrate/simulation.hpp"
 
