@@ -9,12 +9,31 @@
 
 namespace granlift::contact {
 
+// A particle material. The defaults are the paper's (He et al., JFM,
+// Methods): the one definition behind a case's [material] section and
+// `granlift collide`.
 struct Material {
-  double youngs_modulus = 5e7;  // Y, Pa
+  double youngs_modulus = 5e7;  // E, Pa
   double poisson_ratio = 0.4;   // nu
   double restitution = 0.8;     // e, used for like pairs and as mixing default
   double friction = 0.5;        // mu_p, likewise
 };
+// The paper's particle density, kg/m3 (Methods). The contact law needs
+// masses, not densities: particles carry their own.
+inline constexpr double kDefaultDensity = 2500.0;
+
+// Rayleigh time of a sphere of this radius, t_R = pi r sqrt(rho/G) /
+// (0.1631 nu + 0.8766), G = E / (2 (1 + nu)): the time a Rayleigh surface
+// wave, of speed (0.1631 nu + 0.8766) sqrt(G/rho), takes over half its
+// circumference (e.g. Thornton, Granular Dynamics, Contact Mechanics and
+// Particle System Simulations, Springer 2015). Hertz contacts need a time
+// step of a fraction of it.
+inline double rayleigh_time(double radius, double density, double youngs_modulus,
+                            double poisson_ratio) {
+  const double shear_modulus = youngs_modulus / (2 * (1 + poisson_ratio));
+  return std::numbers::pi * radius * std::sqrt(density / shear_modulus) /
+         (0.1631 * poisson_ratio + 0.8766);
+}
 
 // Everything the contact law needs for one pair of materials.
 struct PairCoefficients {

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -38,8 +39,10 @@ CollisionResult simulate_collision(const CollisionSetup& s) {
     ~OneThread() { omp_set_num_threads(saved); }
   } one_thread;
   Simulation sim;
-  contact::Material mat{s.youngs_modulus, s.poisson_ratio, s.restitution, s.friction};
-  const auto m = sim.materials.add(mat);
+  const auto m = sim.materials.add({.youngs_modulus = s.youngs_modulus,
+                                    .poisson_ratio = s.poisson_ratio,
+                                    .restitution = s.restitution,
+                                    .friction = s.friction});
   const double r1 = 0.5 * s.d1, r2 = 0.5 * s.d2;
   const double m1 = sphere_mass(r1, s.density), m2 = sphere_mass(r2, s.density);
   const double meff = m1 * m2 / (m1 + m2), reff = r1 * r2 / (r1 + r2);

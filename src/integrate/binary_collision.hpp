@@ -4,15 +4,18 @@
 // what the contact-law tests check against Hertz theory.
 #include <optional>
 
+#include "contact/material.hpp"
+
 namespace granlift::integrate {
 
+// Defaults: the paper's material (contact::Material) and bed diameter.
 struct CollisionSetup {
   double d1 = 0.005, d2 = 0.005;  // m
-  double density = 2500.0;        // kg/m3
-  double youngs_modulus = 5e7;    // Pa
-  double poisson_ratio = 0.4;
-  double restitution = 0.8;
-  double friction = 0.5;
+  double density = contact::kDefaultDensity;                     // kg/m3
+  double youngs_modulus = contact::Material{}.youngs_modulus;    // Pa
+  double poisson_ratio = contact::Material{}.poisson_ratio;
+  double restitution = contact::Material{}.restitution;
+  double friction = contact::Material{}.friction;
   double speed = 0.1;      // m/s, relative approach speed
   double angle_deg = 0.0;  // between relative velocity and line of centres
   double spin = 0.0;       // rad/s, of sphere 1 about y

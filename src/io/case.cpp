@@ -532,11 +532,10 @@ void check(const CaseSpec& c) {
     bad("output.field_bin", num(c.output.field_bin), "must be in [0.05, 10] bed diameters d");
 
   // Hertz contacts need a fraction of the Rayleigh time of the smallest
-  // particle: t_R = pi r_min sqrt(rho/G) / (0.1631 nu + 0.8766).
-  const double nu = c.material.poisson_ratio;
-  const double G = c.material.youngs_modulus / (2 * (1 + nu));
+  // particle.
   const double r_min = 0.5 * d * (1 - c.bed.polydispersity);
-  const double t_r = std::numbers::pi * r_min * std::sqrt(c.bed.density / G) / (0.1631 * nu + 0.8766);
+  const double t_r = contact::rayleigh_time(r_min, c.bed.density, c.material.youngs_modulus,
+                                            c.material.poisson_ratio);
   if (c.run.time_step > 0.2 * t_r)
     bad("run.time_step", num(c.run.time_step),
         fmt::format("must be <= 0.2 t_R = {} s (Rayleigh time t_R = {} s of the smallest bed "

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "contact/material.hpp"
+
 namespace granlift::io {
 
 struct BedSpec {
@@ -18,12 +20,9 @@ struct BedSpec {
   double density = 2500.0;       // kg/m3
 };
 
-struct MaterialSpec {
-  double youngs_modulus = 5e7;  // Pa
-  double poisson_ratio = 0.4;
-  double friction = 0.5;        // mu_p
-  double restitution = 0.8;     // e
-};
+// The [material] section is the contact law's material, its defaults the
+// paper's.
+using MaterialSpec = contact::Material;
 
 enum class IntruderMotion { Fixed, FreeZ, SpringZ };
 enum class IntruderRotation { None, Free, Imposed };

@@ -1,5 +1,6 @@
-// The contact law alone: Hertz force-overlap, damping, material mixing,
-// Coulomb limit and the i <-> j antisymmetry the half list relies on.
+// The contact law alone: Hertz force-overlap, damping, material mixing and
+// defaults, the Rayleigh time, the Coulomb limit and the i <-> j
+// antisymmetry the half list relies on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,6 +46,33 @@ TEST(Material, UnlikeMaterialsMix) {
   EXPECT_DOUBLE_EQ(t.pair(ia, ib).beta, damping_beta(0.7));
   EXPECT_DOUBLE_EQ(t.pair(ia, ia).friction, 0.5);
   EXPECT_DOUBLE_EQ(t.pair(ib, ib).friction, 0.3);
+}
+
+TEST(Material, DefaultsAreThePapersMaterial) {
+  // He et al., Methods: E = 5e7 Pa, nu = 0.4, e = 0.8, mu_p = 0.5, rho = 2500 kg/m3.
+  const Material m;
+  EXPECT_EQ(m.youngs_modulus, 5e7);
+  EXPECT_EQ(m.poisson_ratio, 0.4);
+  EXPECT_EQ(m.restitution, 0.8);
+  EXPECT_EQ(m.friction, 0.5);
+  EXPECT_EQ(kDefaultDensity, 2500.0);
+}
+
+TEST(Material, RayleighTimeByHand) {
+  // t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)).
+  // The paper's material: G = 5e7 / 2.8 Pa, rho/G = 1.4e-4 s2/m2, and
+  // 0.1631 * 0.4 + 0.8766 = 0.94184.
+  const double per_radius = std::numbers::pi * std::sqrt(1.4e-4) / 0.94184;  // s/m
+  // Mean particle, d = 5 mm: 98.7 us (physics-methods §6).
+  EXPECT_NEAR(rayleigh_time(2.5e-3, 2500, 5e7, 0.4), 98.67e-6, 0.01e-6);
+  EXPECT_NEAR(rayleigh_time(2.5e-3, 2500, 5e7, 0.4), 2.5e-3 * per_radius, 1e-18);
+  // Smallest of d = 5 mm +- 10 %: r = 2.25 mm, 88.8 us (what `granlift info` prints).
+  EXPECT_NEAR(rayleigh_time(2.25e-3, 2500, 5e7, 0.4), 88.80e-6, 0.01e-6);
+  // Stiffer: E = 1e9 Pa gives sqrt(20) times less, 19.9 us.
+  EXPECT_NEAR(rayleigh_time(2.25e-3, 2500, 1e9, 0.4), 88.80e-6 / std::sqrt(20.0), 0.01e-6);
+  // nu enters through G and the wave speed: nu = 0 gives pi r sqrt(rho/(E/2)) / 0.8766.
+  EXPECT_NEAR(rayleigh_time(2.25e-3, 2500, 5e7, 0.0),
+              std::numbers::pi * 2.25e-3 * std::sqrt(2500 / 2.5e7) / 0.8766, 1e-18);
 }
 
 TEST(HertzMindlin, StaticForceFollowsHertzLaw) {
