@@ -61,9 +61,8 @@ void Simulation::step(bool sync) {
   };
   // A fused step ends inside the sweep's parallel region: post_force on one
   // thread, then each thread finishes the prescribed bodies of its own
-  // blocks (run after the sweep on one thread, the top wall's cache lines
-  // crossed to the other core and back every step: 2.8 against 12.1 us per
-  // step at R = 1 on 1 and 2 threads).
+  // blocks (so that their state stays in the caches of the core that swept
+  // them, rather than crossing to one thread and back every step).
   const std::function<void()> tail = [this] {
     if (post_force) post_force(*this);
   };

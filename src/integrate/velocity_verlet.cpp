@@ -86,9 +86,8 @@ void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi) {
   // The final kick of this step and the first of the next use the same
   // force: two kicks, then the drift; the particles with a prescribed DOF
   // are left for finish_prescribed. The range goes in runs of free
-  // particles, each a plain vector loop: one loop over all with a select
-  // per particle became masked loads and stores, spills and branches, 9 %
-  // of a step at R = 1.
+  // particles, each a plain vector loop (one loop over all with a select
+  // per particle compiles to masked loads and stores, spills and branches).
   std::size_t i = lo;
   while (i < hi) {
     while (i < hi && s.dof[i] != kDofAll) ++i;
@@ -106,8 +105,8 @@ void finish_prescribed(Particles& p, double dt, std::size_t lo, std::size_t hi) 
   const double half = 0.5 * dt;
   // The prescribed particles are few (walls, intruders) and come in runs:
   // the DOF bytes are scanned eight at a time and runs of free ones
-  // skipped. A test per particle, mispredicted where walls and bed
-  // particles mix in a cell layer, was 2 % of a step at R = 1.
+  // skipped (a test per particle is mispredicted where walls and bed
+  // particles mix in a cell layer).
   std::size_t i = lo;
   for (; i + 8 <= hi; i += 8) {
     if (all_free8(s.dof + i)) continue;
