@@ -531,8 +531,7 @@ void check(const CaseSpec& c) {
   if (!(c.output.field_bin >= 0.05 && c.output.field_bin <= 10))
     bad("output.field_bin", num(c.output.field_bin), "must be in [0.05, 10] bed diameters d");
 
-  // Hertz contacts need a fraction of the Rayleigh time of the smallest
-  // particle.
+  // Hertz contacts need a fraction of the Rayleigh time of the smallest particle.
   const double r_min = 0.5 * d * (1 - c.bed.polydispersity);
   const double t_r = contact::rayleigh_time(r_min, c.bed.density, c.material.youngs_modulus,
                                             c.material.poisson_ratio);
