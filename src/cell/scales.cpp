@@ -1,8 +1,6 @@
 #include "cell/scales.hpp"
 
-#include <cmath>
-#include <numbers>
-
+#include "contact/material.hpp"
 #include "theory/granular_scaling.hpp"
 
 namespace granlift::cell {
@@ -16,11 +14,9 @@ CellScales cell_scales(const io::CaseSpec& c) {
   s.viscosity = theory::granular_viscosity(s.mu_I, c.flow.pressure, c.flow.shear_rate);
   s.controller_gain = theory::controller_gain(c.controller.gain, c.flow.pressure, s.d,
                                               s.inertial_number, c.flow.shear_rate);
-  // Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766), smallest particle.
-  const double nu = c.material.poisson_ratio;
-  const double G = c.material.youngs_modulus / (2.0 * (1.0 + nu));
-  const double rmin = 0.5 * s.d * (1.0 - c.bed.polydispersity);
-  s.rayleigh_time = std::numbers::pi * rmin * std::sqrt(c.bed.density / G) / (0.1631 * nu + 0.8766);
+  // Rayleigh time of the smallest bed particle (the shortest).
+  s.rayleigh_time = contact::rayleigh_time(0.5 * s.d * (1.0 - c.bed.polydispersity), c.bed.density,
+                                           c.material.youngs_modulus, c.material.poisson_ratio);
   s.lift_scale = theory::lift_force_scale(c.flow.pressure, s.d_i, s.d);
   s.slip_scale = theory::slip_velocity_scale(c.flow.shear_rate, s.d_i, s.d);
   s.length = c.domain.length * s.d_i;

@@ -21,9 +21,7 @@ constexpr std::uint8_t kIntruder = static_cast<std::uint8_t>(Kind::Intruder);
 
 ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) {
   if (spec_.run.threads > 0) omp_set_num_threads(spec_.run.threads);
-  contact::Material m{c.material.youngs_modulus, c.material.poisson_ratio, c.material.restitution,
-                      c.material.friction};
-  sim_.materials.add(m);
+  sim_.materials.add(c.material);
   sim_.dt = c.run.time_step;
   const double d = scales_.d;
   sim_.box.lo = {-0.5 * scales_.length, -0.5 * scales_.width, -1.0};

@@ -18,7 +18,7 @@ namespace granlift::io {
 struct BedSpec {
   double diameter = 0.005;       // m, mean bed diameter d
   double polydispersity = 0.10;  // +- fraction of d, uniform distribution
-  double density = 2500.0;       // kg/m3
+  double density = contact::kDefaultDensity;  // kg/m3
 };
 
 // The [material] section is the contact law's material, its defaults the
