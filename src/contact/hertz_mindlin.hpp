@@ -3,7 +3,7 @@
 // history, viscous damping from the restitution coefficient, Coulomb
 // friction -- term by term as LIGGGHTS 3.8 `pair_style gran model hertz
 // tangential history` computes it (normal_model_hertz.h,
-// tangential_model_history.h, surface_model_default.h; physics-methods §6).
+// tangential_model_history.h, surface_model_default.h).
 //
 // This one inline function is the single source of truth for the pair
 // force: the reference O(N^2) routine, the fast neighbour-list driver and

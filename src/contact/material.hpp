@@ -1,6 +1,6 @@
 #pragma once
 // Materials and their pairwise mixing, as LIGGGHTS 3.8 computes it
-// (src/global_properties.cpp; physics-methods §6).
+// (src/global_properties.cpp).
 #include <cmath>
 #include <cstdint>
 #include <numbers>

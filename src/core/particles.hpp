@@ -31,7 +31,7 @@ struct Particles {
   std::vector<double> radius, mass, inertia;
   // 1/m as the contact law sees it: 0 for bodies whose translation is
   // prescribed, so that m* = m_other, as LIGGGHTS does for frozen particles
-  // (physics-methods §6).
+  // (LIGGGHTS pair_gran_base.h).
   std::vector<double> inv_mass_contact;
   std::vector<std::uint8_t> kind, material, dof;
   std::vector<std::uint32_t> tag;  // stable identity across reordering

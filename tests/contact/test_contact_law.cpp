@@ -23,7 +23,7 @@ PairState at_rest(double overlap, double ri, double rj) {
 }  // namespace
 
 TEST(Material, MixingMatchesLiggghtsValues) {
-  // physics-methods §6: Y = 5e7 Pa, nu = 0.4 -> Y* = 2.976e7 Pa, G* = 5.580e6 Pa.
+  // LIGGGHTS global_properties.cpp: Y = 5e7 Pa, nu = 0.4 -> Y* = 2.976e7 Pa, G* = 5.580e6 Pa.
   Material m{5e7, 0.4, 0.8, 0.5};
   const auto c = mix(m, m, 0.8, 0.5);
   EXPECT_NEAR(c.youngs_eff, 2.976e7, 0.001e7);
@@ -63,7 +63,7 @@ TEST(Material, RayleighTimeByHand) {
   // The paper's material: G = 5e7 / 2.8 Pa, rho/G = 1.4e-4 s2/m2, and
   // 0.1631 * 0.4 + 0.8766 = 0.94184.
   const double per_radius = std::numbers::pi * std::sqrt(1.4e-4) / 0.94184;  // s/m
-  // Mean particle, d = 5 mm: 98.7 us (physics-methods §6).
+  // Mean particle, d = 5 mm: 98.7 us.
   EXPECT_NEAR(rayleigh_time(2.5e-3, 2500, 5e7, 0.4), 98.67e-6, 0.01e-6);
   EXPECT_NEAR(rayleigh_time(2.5e-3, 2500, 5e7, 0.4), 2.5e-3 * per_radius, 1e-18);
   // Smallest of d = 5 mm +- 10 %: r = 2.25 mm, 88.8 us (what `granlift info` prints).

@@ -48,7 +48,7 @@ TEST(Collision, ElasticLimitMatchesHertzContactTimeAndOverlap) {
 }
 
 TEST(Collision, PaperMaterialContactTime) {
-  // physics-methods §6: 421 us at 0.1 m/s for e = 0.8, d = 5 mm.
+  // Hand-computed: 421 us at 0.1 m/s for e = 0.8, d = 5 mm.
   CollisionSetup s;
   const auto r = simulate_collision(s);
   EXPECT_NEAR(r.contact_time, 421e-6, 2e-6);

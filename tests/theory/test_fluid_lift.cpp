@@ -1,4 +1,4 @@
-// Fluid lift theories (paper Appendix C) against physics-methods §4.
+// Fluid lift theories (paper Appendix C) against independently computed values.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// granular_scaling.hpp against the [computed] values of physics-methods §2, §8.
+// granular_scaling.hpp against independently computed values.
 #include <gtest/gtest.h>
 
 #include <cmath>
