@@ -9,6 +9,10 @@ WallProtocol::WallProtocol(const Phases& phases, const WallPair& walls, const Ga
   state_.walls = walls;
 }
 
+double GapSelection::window_start(double Tp) const {
+  return std::max(0.5 * Tp, std::min(compaction_time, 0.75 * Tp));
+}
+
 double WallProtocol::relax_time() const {
   return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 20.0);
 }
@@ -20,10 +24,9 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
   const double Tp = phases_.pressure_time;
   if (phases_.at(step_count, dt) == 1) {
     w.pressure_step(ft, fb, dt);
-    // The second half of phase 1: the bed has compacted (the gap drifts
-    // for about 1 s from the lattice start) and only breathes about the
-    // gap that carries P0.
-    if (t >= 0.5 * Tp) {
+    // The developed part of phase 1: the bed has compacted and only
+    // breathes about the gap that carries P0.
+    if (t >= selection_.window_start(Tp)) {
       s.gap_sum += w.half_gap * dt;
       s.gap_time += dt;
     }

@@ -3,9 +3,9 @@
 // at pressure P0; phase 2 fixes the volume and lets the flow settle; phase 3
 // measures at that fixed volume. This class decides, step by step, how the
 // wall pair moves. The fixed-volume gap is the time-averaged gap of the
-// walls while the mean wall pressure is held at P0: over the second half
-// of phase 1 (pressure servo), then over a slow pressure servo in the middle
-// of phase 2; the last quarter of phase 2 and all of phase 3 are at that
+// walls while the mean wall pressure is held at P0: over the developed part
+// of phase 1 (pressure servo), then over a slow pressure servo in the
+// middle of phase 2; the last quarter of phase 2 and all of phase 3 are at that
 // gap. docs/shear-cell.md gives the measurements behind this choice.
 #include <cstdint>
 
@@ -43,6 +43,11 @@ struct GapSelection {
   // servo's gain so that a pressure error decays in about `servo_time`.
   double stiffness = 100.0;
   double servo_time = 0.25;  // s, a little longer than the pressure's correlation time
+  // The bed compacts from its lattice start for about this long (measured
+  // at R = 1); phase 1's averaging window starts after it, and in the
+  // second half of the phase, but no later than its last quarter.
+  double compaction_time = 1.0;  // s
+  double window_start(double pressure_time) const;
 };
 
 class WallProtocol {

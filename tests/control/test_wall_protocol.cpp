@@ -86,6 +86,14 @@ TEST(WallProtocol, TheFixedGapCarriesP0OnAverageAndPhase3IsStrictlyFixedVolume) 
   EXPECT_NEAR(r.mean_pressure_measure / 1000.0, 1.0, 0.01);
 }
 
+TEST(WallProtocol, ThePhase1WindowFollowsCompactionThenTakesTheSecondHalf) {
+  const GapSelection g;  // compaction_time 1 s
+  EXPECT_DOUBLE_EQ(g.window_start(2.0), 1.0);     // the paper's phase: its second half
+  EXPECT_DOUBLE_EQ(g.window_start(8.0), 4.0);     // long: the second half
+  EXPECT_DOUBLE_EQ(g.window_start(0.5), 0.375);   // short, still compacting: the last quarter
+  EXPECT_DOUBLE_EQ(g.window_start(1.2), 0.9);
+}
+
 TEST(WallProtocol, ShortPhasesStillEndWithAFixedGapBeforeTheMeasurePhase) {
   const SyntheticBed bed;
   const ProtocolRun r = run({0.15, 0.02, 0.05}, bed, 1.001 * bed.h_eq0);
