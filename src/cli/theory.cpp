@@ -52,7 +52,8 @@ void add_theory_command(CLI::App& app, CommandContext& ctx) {
       ->required();
   cmd->add_option("--set", opt->sets, "override a case key, section.key=value (repeatable)");
   cmd->add_option("--packing-fraction", opt->packing_fraction,
-                  "bed packing fraction phi giving rho_f = rho phi (default 0.58), in (0, 1]")
+                  fmt::format("bed packing fraction phi giving rho_f = rho phi (default {:g}), in (0, 1]",
+                              theory::kDefaultPackingFraction))
       ->check(CLI::Validator(
           [](std::string& s) -> std::string {
             double v = 0.0;
