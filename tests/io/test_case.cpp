@@ -305,7 +305,8 @@ TEST(CaseRoundTrip, JsonHasEverySectionAndKey) {
   EXPECT_DOUBLE_EQ(j["flow"]["slip_velocity"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(j["flow"]["slip_velocity_scaled"].get<double>(), 1.0);
   EXPECT_FALSE(gio::case_to_json(gio::CaseSpec{})["flow"].contains("slip_velocity_scaled"));
-  EXPECT_EQ(j["run"].size(), 7u);
+  EXPECT_EQ(j["run"].size(), 9u);  // with target_sem and max_measure_time
+  EXPECT_DOUBLE_EQ(j["run"]["target_sem"].get<double>(), 0.0);
 }
 
 TEST(CaseExamples, PaperBaseIsThePaperCase) {
