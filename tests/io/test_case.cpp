@@ -335,3 +335,13 @@ TEST(CaseKeys, EveryKeyInFileOrder) {
     EXPECT_TRUE(j[full.substr(0, dot)].contains(full.substr(dot + 1))) << full;
   }
 }
+
+TEST(CaseErrors, AdaptiveAveragingKeysAreChecked) {
+  auto m = parse_error("[run]\ntarget_sem = -0.1\n");
+  EXPECT_HAS(m, "run.target_sem");
+  EXPECT_HAS(m, "must be >= 0");
+  m = parse_error("[run]\nmeasure_time = 4\ntarget_sem = 0.05\nmax_measure_time = 2\n");
+  EXPECT_HAS(m, "run.max_measure_time");
+  EXPECT_HAS(m, "must be >= run.measure_time = 4 s");
+  EXPECT_EQ(parse_error("[run]\ntarget_sem = 0.05\nmax_measure_time = 16\n"), "");
+}
