@@ -166,39 +166,12 @@ bool FlowField::velocity_at(double x, double z, double& u, double& w) const {
 
 std::vector<PathPoint> FlowField::pathlines(double spacing, double z_max, double t_max,
                                             double dt) const {
-  std::vector<PathPoint> out;
-  if (samples_ == 0 || !(spacing > 0) || !(dt > 0)) return out;
-  const double L = s_.length;
-  const int sub = 4;  // RK4 steps per output point
-  const double h = dt / sub;
-  int line = 0;
-  const int nseed = static_cast<int>(std::floor(z_max / spacing));
-  for (int k = -nseed; k <= nseed; ++k) {
-    const double zs = k * spacing;
-    double u, w;
-    if (!velocity_at(-0.5 * L, zs, u, w) || u == 0) continue;
-    const double dir = u > 0 ? 1.0 : -1.0;
-    double x = -0.5 * L * dir, z = zs, t = 0;
-    out.push_back({line, t, x, z});
-    bool alive = true;
-    while (alive && t < t_max) {
-      for (int s = 0; s < sub && alive; ++s) {
-        double u1, w1, u2, w2, u3, w3, u4, w4;
-        alive = velocity_at(x, z, u1, w1) && velocity_at(x + 0.5 * h * u1, z + 0.5 * h * w1, u2, w2) &&
-                velocity_at(x + 0.5 * h * u2, z + 0.5 * h * w2, u3, w3) &&
-                velocity_at(x + h * u3, z + h * w3, u4, w4);
-        if (!alive) break;
-        x += h / 6 * (u1 + 2 * u2 + 2 * u3 + u4);
-        z += h / 6 * (w1 + 2 * w2 + 2 * w3 + w4);
-        t += h;
-      }
-      if (!alive) break;
-      out.push_back({line, t, x, z});
-      if (std::abs(x) > 0.5 * L) break;  // left the periodic cell
-    }
-    ++line;
-  }
-  return out;
+  if (samples_ == 0) return {};
+  const PlaneVelocity velocity = [this](double x, double z, double& u, double& w) {
+    return velocity_at(x, z, u, w);
+  };
+  return integrate_pathlines(velocity, {-0.5 * s_.length, 0.5 * s_.length, true},
+                             {spacing, z_max, t_max, dt});
 }
 
 void FlowField::write_csv(const std::string& path) const {
@@ -219,11 +192,9 @@ void FlowField::write_csv(const std::string& path) const {
 }
 
 void FlowField::write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
-  io::write_file_atomically(path, [&](std::ostream& f) {
-    f << "line,t,x,z\n# -,s,m,m | pathlines of the mean xz velocity relative to the "
-         "intruder (RK4, bilinear in the bins); t from the seed\n";
-    for (const auto& q : lines) f << fmt::sprintf("%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
-  });
+  measure::write_pathlines(path, lines,
+                           "pathlines of the mean xz velocity relative to the intruder (RK4, "
+                           "bilinear in the bins); t from the seed");
 }
 
 std::string FlowField::serialize() const {

@@ -4,7 +4,7 @@
 // (minimum image) of bins in x and z relative to the intruder centre:
 // mass-weighted mean velocity (u, w) relative to the intruder, packing
 // fraction, and the contact (virial) pressure. Pathlines are integrated in
-// the binned velocity field.
+// the binned velocity field by the one integrator, measure/pathlines.hpp.
 //
 // Coarse graining: each bed sphere is represented by a fixed lattice of
 // equal-volume points (spacing r/4, 256 points), so the volume, mass,
@@ -35,6 +35,7 @@
 #include "contact/material.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "measure/pathlines.hpp"
 #include "neighbor/verlet_list.hpp"
 
 namespace granlift::measure {
@@ -53,11 +54,6 @@ struct FieldBin {
   double pressure = 0;         // Pa, contact virial, compressive positive
   double pressure_kinetic = 0; // Pa, velocity fluctuations about the bin's mean velocity
   std::uint64_t samples = 0;   // samples in which the bin held bed material
-};
-
-struct PathPoint {
-  int line = 0;
-  double t = 0, x = 0, z = 0;  // s, m, m (relative to the intruder)
 };
 
 class FlowField {
@@ -79,12 +75,11 @@ class FlowField {
   std::uint64_t samples() const { return samples_; }
   std::vector<FieldBin> bins() const;  // row-major, x fastest
 
-  // Pathlines by RK4 in the bilinearly interpolated mean velocity (periodic
-  // in x), from seeds on the upstream edge x = -l_x/2 (where u > 0, above
-  // the zero-velocity line) or x = +l_x/2 (u < 0), every `spacing` in z
-  // within |z| <= z_max. A line stops where it leaves the box in x, enters
-  // a bin without material (the intruder, a void) or after t_max; points
-  // every `dt`.
+  // Pathlines (measure/pathlines.hpp) in the bilinearly interpolated mean
+  // velocity, periodic in x with edges x = -+l_x/2; a bin without material
+  // (the intruder, a void) has no velocity and ends a line. Seeds every
+  // `spacing` in |z| <= z_max, points every `dt`, at most t_max seconds per
+  // line (the fields of PathlineSeeding); none before the first sample.
   std::vector<PathPoint> pathlines(double spacing, double z_max, double t_max, double dt) const;
 
   // DIR/field_xz.csv and DIR/pathlines.csv (units line after the header).
