@@ -1,5 +1,7 @@
 #include "fluid/post_processing.hpp"
 
+#include "fluid/discretisation.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -288,6 +290,52 @@ void post_process(const Discretisation& d, const std::vector<double>& x, Result&
   const Solution s(d, x);
   surface_and_forces(s, res);
   plane_field(s, res);
+}
+
+PlaneFieldVelocity::PlaneFieldVelocity(const std::vector<FieldPoint>& field, double radius) : radius_(radius) {
+  if (field.empty()) throw FluidError("fluid: pathlines need the y = 0 plane field, which is empty");
+  double x1 = field.front().x, z1 = field.front().z;
+  x0_ = x1;
+  z0_ = z1;
+  for (const auto& q : field) {
+    x0_ = std::min(x0_, q.x);
+    x1 = std::max(x1, q.x);
+    z0_ = std::min(z0_, q.z);
+    z1 = std::max(z1, q.z);
+  }
+  // The first row (z = z0, outside the intruder) holds every x of the grid.
+  for (const auto& q : field) n_ += q.z == z0_ ? 1 : 0;
+  if (n_ < 2) throw FluidError("fluid: the y = 0 plane field has fewer than 2 points per row");
+  h_ = (x1 - x0_) / (n_ - 1);
+  if (std::abs((z1 - z0_) - (x1 - x0_)) > 1e-9 * (x1 - x0_))
+    throw FluidError("fluid: the y = 0 plane field is not a square grid");
+  u_.assign(static_cast<size_t>(n_) * n_, 0.0);  // points left out: at rest
+  w_.assign(u_.size(), 0.0);
+  for (const auto& q : field) {
+    const long ix = std::lround((q.x - x0_) / h_), iz = std::lround((q.z - z0_) / h_);
+    if (ix < 0 || iz < 0 || ix >= n_ || iz >= n_ || std::abs(q.x - (x0_ + ix * h_)) > 1e-6 * h_ ||
+        std::abs(q.z - (z0_ + iz * h_)) > 1e-6 * h_)
+      throw FluidError("fluid: the y = 0 plane field is not a regular grid");
+    u_[static_cast<size_t>(iz * n_ + ix)] = q.u;
+    w_[static_cast<size_t>(iz * n_ + ix)] = q.w;
+  }
+}
+
+bool PlaneFieldVelocity::operator()(double x, double z, double& u, double& w) const {
+  if (x * x + z * z < radius_ * radius_) return false;
+  const double fx = (x - x0_) / h_, fz = (z - z0_) / h_;
+  const double eps = 1e-9;  // the grid's own edges, whatever the rounding
+  if (!(fx >= -eps && fx <= n_ - 1 + eps && fz >= -eps && fz <= n_ - 1 + eps)) return false;
+  const int i = std::clamp(static_cast<int>(std::floor(fx)), 0, n_ - 2);
+  const int k = std::clamp(static_cast<int>(std::floor(fz)), 0, n_ - 2);
+  const double tx = std::clamp(fx - i, 0.0, 1.0), tz = std::clamp(fz - k, 0.0, 1.0);
+  const size_t b = static_cast<size_t>(k * n_ + i), n = static_cast<size_t>(n_);
+  auto lerp = [&](const std::vector<double>& g) {
+    return (1 - tz) * ((1 - tx) * g[b] + tx * g[b + 1]) + tz * ((1 - tx) * g[b + n] + tx * g[b + n + 1]);
+  };
+  u = lerp(u_);
+  w = lerp(w_);
+  return true;
 }
 
 void write_surface_csv(const std::string& path, const std::vector<SurfaceCell>& s) {

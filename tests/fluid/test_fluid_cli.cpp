@@ -1,14 +1,23 @@
 // `granlift fluid` end to end: bad arguments exit 2 naming the flag; a tiny
-// run writes fluid.csv, fluid_surface_<u>.csv and fluid_field_<u>.csv with the
-// documented columns. Skipped when the granlift binary has not been built
-// (test_fluid does not depend on it).
+// run writes fluid.csv (Re_i and C_D from theory/granular_scaling.hpp, d in
+// its '#' line), fluid_surface_<u>.csv, fluid_field_<u>.csv and
+// fluid_pathlines_<u>.csv with the documented columns; the plane velocity
+// the pathlines follow. The CLI tests are skipped when the granlift binary
+// has not been built (test_fluid does not depend on it).
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "fluid/post_processing.hpp"
+#include "theory/granular_scaling.hpp"
 
 namespace fs = std::filesystem;
 
@@ -33,6 +42,28 @@ std::string first_line(const fs::path& f, int skip = 0) {
   std::string line;
   for (int i = 0; i <= skip; ++i) std::getline(in, line);
   return line;
+}
+// The rows of a CSV file with its header on the first line ('#' lines
+// skipped), column name -> value.
+std::vector<std::map<std::string, double>> read_rows(const fs::path& f) {
+  std::ifstream in(f);
+  std::string line;
+  std::vector<std::string> cols;
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (cols.empty()) {
+      cols = cells;
+      continue;
+    }
+    std::map<std::string, double> r;
+    for (std::size_t i = 0; i < cols.size() && i < cells.size(); ++i) r[cols[i]] = std::stod(cells[i]);
+    rows.push_back(r);
+  }
+  return rows;
 }
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("granlift_fluid_cli_" + name);
@@ -66,7 +97,7 @@ TEST(FluidCli, BadArgumentsExitTwoNamingTheFlag) {
   }
 }
 
-TEST(FluidCli, TinyRunWritesTheThreeFiles) {
+TEST(FluidCli, TinyRunWritesTheFourFiles) {
   if (!fs::exists(GRANLIFT_BINARY)) GTEST_SKIP() << "granlift binary not built";
   const fs::path d = scratch("run");
   // Coarse level in a 3a domain: 6 x 8 x 32 cells, a few seconds.
@@ -74,14 +105,74 @@ TEST(FluidCli, TinyRunWritesTheThreeFiles) {
                     (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ETA"), std::string::npos) << r.out;
-  EXPECT_EQ(first_line(d / "out" / "fluid.csv", 1),
-            "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,lift_positive_pressure");
-  EXPECT_EQ(first_line(d / "out" / "fluid_surface_0.1.csv"),
+  const fs::path out = d / "out";
+  EXPECT_EQ(first_line(out / "fluid.csv"),
+            "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,lift_positive_pressure,"
+            "reynolds,drag_coefficient");
+  EXPECT_NE(first_line(out / "fluid.csv", 1).find(" d=0.005 m "), std::string::npos);
+  EXPECT_EQ(first_line(out / "fluid_surface_0.1.csv"),
             "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z");
-  EXPECT_EQ(first_line(d / "out" / "fluid_field_0.1.csv"), "x,z,u,w,p");
-  // Row: u_s = 0.1 and u*_s = 0.1/(5 * 0.02) = 1.
-  const std::string row = first_line(d / "out" / "fluid.csv", 2);
+  EXPECT_EQ(first_line(out / "fluid_field_0.1.csv"), "x,z,u,w,p");
+  EXPECT_EQ(first_line(out / "fluid_pathlines_0.1.csv"), "line,t,x,z");
+  // Row: u_s = 0.1 and u*_s = 0.1/(5 * 0.02) = 1; Re_i and C_D of the paper
+  // defaults (rho = 2500 kg/m3, d_i = 1.5 cm) with the row's drag, and the
+  // analogue's eta = mu(I) P0/gamma0.
+  const std::string row = first_line(out / "fluid.csv", 2);
   EXPECT_EQ(row.rfind("0.1,1,", 0), 0u) << row;
+  const auto rows = read_rows(out / "fluid.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  const auto& q = rows[0];
+  namespace th = granlift::theory;
+  const double eta = th::granular_viscosity(
+      th::mu_of_I(th::inertial_number(5.0, 0.005, 1000.0, 2500.0)), 1000.0, 5.0);
+  EXPECT_NEAR(q.at("reynolds"), th::intruder_reynolds(2500.0, 0.015, 0.1, eta), 1e-9 * q.at("reynolds"));
+  EXPECT_NEAR(q.at("drag_coefficient"), th::drag_coefficient(q.at("drag"), 2500.0, 0.015, 0.1),
+              1e-8 * q.at("drag_coefficient"));
+  // Pathlines: seeds every d_i/4 = 3.75 mm within |z| <= 2.5 d_i, on the
+  // inflow edge of the |x| <= 10 a window; the first point of each line is
+  // its seed, points 0.01 s apart.
+  const auto pts = read_rows(out / "fluid_pathlines_0.1.csv");
+  ASSERT_FALSE(pts.empty());
+  int seeds = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (pts[k].at("t") != 0) {
+      EXPECT_NEAR(pts[k].at("t") - pts[k - 1].at("t"), 0.01, 1e-6);
+      continue;
+    }
+    ++seeds;
+    EXPECT_NEAR(std::abs(pts[k].at("x")), 0.075, 1e-9);
+    const double z = pts[k].at("z") / 0.00375;
+    EXPECT_NEAR(z, std::round(z), 1e-6);
+    EXPECT_LE(std::abs(pts[k].at("z")), 2.5 * 0.015 + 1e-12);
+  }
+  EXPECT_GT(seeds, 10);
+}
+
+TEST(FluidPlaneVelocity, BilinearBetweenThePointsAndNoneInsideOrOutside) {
+  // A 5 x 5 grid over |x|, |z| <= 2 with u = 1 + x + 2 z, w = x z (bilinear
+  // cells reproduce both), the centre point left out as inside a sphere of
+  // radius 0.5: it counts as at rest.
+  std::vector<granlift::fluid::FieldPoint> field;
+  for (int iz = -2; iz <= 2; ++iz)
+    for (int ix = -2; ix <= 2; ++ix)
+      if (ix != 0 || iz != 0) field.push_back({double(ix), double(iz), 1.0 + ix + 2.0 * iz, double(ix * iz), 0});
+  const granlift::fluid::PlaneFieldVelocity v(field, 0.5);
+  EXPECT_DOUBLE_EQ(v.x_min(), -2.0);
+  EXPECT_DOUBLE_EQ(v.x_max(), 2.0);
+  double u = 0, w = 0;
+  ASSERT_TRUE(v(1.5, -1.25, u, w));
+  EXPECT_NEAR(u, 1 + 1.5 - 2.5, 1e-12);
+  EXPECT_NEAR(w, 1.5 * -1.25, 1e-12);
+  ASSERT_TRUE(v(2.0, 2.0, u, w));  // the grid's corner
+  EXPECT_NEAR(u, 7.0, 1e-12);
+  // Next to the left-out centre: (0.5, 0.5) lies a quarter from it.
+  ASSERT_TRUE(v(0.5, 0.5, u, w));
+  EXPECT_NEAR(u, 0.25 * (0 + 2 + 3 + 4), 1e-12);
+  EXPECT_FALSE(v(0.3, 0.2, u, w));   // inside the sphere
+  EXPECT_FALSE(v(2.01, 0.0, u, w));  // outside the grid
+  field.pop_back();                  // a grid without its last corner: not regular in x
+  field.push_back({1.7, 2.0, 0, 0, 0});
+  EXPECT_THROW(granlift::fluid::PlaneFieldVelocity(field, 0.5), granlift::fluid::FluidError);
 }
 
 TEST(FluidCli, ExplicitGridAndCentralFarField) {
@@ -92,7 +183,7 @@ TEST(FluidCli, ExplicitGridAndCentralFarField) {
                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("grid 4x4x16"), std::string::npos) << r.out;
-  const std::string units = first_line(d / "out" / "fluid.csv");
+  const std::string units = first_line(d / "out" / "fluid.csv", 1);
   EXPECT_NE(units.find("grid=explicit (4x4x16) far_field=central"), std::string::npos) << units;
 }
 
@@ -103,7 +194,7 @@ TEST(FluidCli, LimitedFarFieldAndOutflowConditionAreRecorded) {
                            " --slip 0.1 --outer-radius 3 --grid-size 4x4x16 --outer-condition outflow --out " +
                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::string units = first_line(d / "out" / "fluid.csv");
+  const std::string units = first_line(d / "out" / "fluid.csv", 1);
   EXPECT_NE(units.find("far_field=limited outer_radius=3a outer_condition=outflow"), std::string::npos)
       << units;
 }
