@@ -4,7 +4,7 @@ Layout
 ------
 data         reading results.csv and timeseries; rows and data sets
 fits         reading fits.csv (the per-set lift fits of the C++ gather)
-fluid_data   reading DIR/fluid (granlift fluid); fluid pathlines
+fluid_data   reading DIR/fluid (granlift fluid), its pathlines included
 micro_data   reading per-case surface.csv, field_xz.csv, pathlines.csv,
              snapshots; pairing granular cases with fluid maps
 theory       fluid-theory curves, obtained from ``granlift theory`` (C++)

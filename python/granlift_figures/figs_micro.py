@@ -2,7 +2,8 @@
 outputs of ``granlift run`` (micro_data) and the fluid analogue in DIR/fluid
 (fluid_data); the maps are drawn by sphere_maps.
 
-fig9     pressure field + pathlines (dots every 0.05 s), zero-velocity line
+fig9     pressure field + pathlines (dots every 0.05 s; granular pathlines.csv,
+         fluid fluid_pathlines_<u>.csv, both integrated by the C++), zero-velocity line
          z = u_s/gamma0, controller-free circle (3 d_i), phi inset with the
          phi = 0.3 contour; one column per u*_s
 fig10    pressure P on the intruder surface per u*_s
@@ -25,7 +26,7 @@ from matplotlib.colors import TwoSlopeNorm
 from matplotlib.patches import Circle
 
 from . import style
-from .fluid_data import pathlines
+from .fluid_data import HOW
 from .micro_data import (field_grid, granular_and_fluid, micro_cases, read_pathlines,
                          read_surface, read_vtp_particles)
 from .registry import Skip, figure
@@ -210,10 +211,11 @@ def _field_axes(ax, R, z0, xlim, zlim, us, label, first):
 
 
 def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
-    """Fluid pressure (white at P = 0, blue below) and pathlines from
-    fluid_field_<u>.csv; lengths in units of the bed diameter d of the
-    case (fluid.csv), as the paper does (d = 5 mm)."""
-    d, R, a = fl.d, fl.size_ratio, fl.a
+    """Fluid pressure (white at P = 0, blue below) from fluid_field_<u>.csv
+    and pathlines from fluid_pathlines_<u>.csv (both granlift fluid); lengths
+    in units of the bed diameter d of the case (fluid.csv), as the paper
+    does (d = 5 mm)."""
+    d, R = fl.d, fl.size_ratio
     present = [(k, u) for k, u in zip(keys, slips) if u is not None]
     fields = {u: fl.field(u) for _, u in present}
     allp = np.concatenate([fields[u][2]["p"][np.isfinite(fields[u][2]["p"])]
@@ -240,19 +242,18 @@ def _fluid_field_row(ctx, fig, axes, fl, slips, keys, label):
         xlim = min(0.5 * (xs[-1] - xs[0]) / d, 2.5 * R + 1)
         im = ax.pcolormesh(edges(xs) / d, edges(zs) / d, np.ma.masked_invalid(g["p"]),
                            cmap=cmap, norm=norm, shading="flat", rasterized=True)
-        zmax = min(0.98 * zs[-1], max(5 * a, abs(z0[u]) + 2 * a))
-        n = int(math.floor(zmax / (a / 2) + 1e-9))
-        # granlift fluid writes no pathlines: this is their one integrator.
-        _draw_pathlines(ax, pathlines(xs, zs, g["u"], g["w"], a, (a / 2) * np.arange(-n, n + 1)),
-                        d)
+        lines = fl.pathlines(u)
+        if lines is None:
+            ctx.note("fig9: fluid u_s = %g has no fluid_pathlines_%g.csv (%s)" % (u, u, HOW))
+        else:
+            _draw_pathlines(ax, lines, d)
         first = _field_axes(ax, R, z0[u] / d, xlim, zlim, k, label, first)
     cb = fig.colorbar(im, ax=list(axes), shrink=0.8, pad=0.02,
                       extend="both" if lo < 0 else "max")
     label_two_slope(cb, norm)
     cb.set_label(r"$P$ (Pa)")
     ctx.note("fig9: fluid row R = %.3g, lengths in d = %g m (fluid.csv), pathlines "
-             "integrated here from fluid_field_<u>.csv (seeds every d_i/4 on the upstream "
-             "edge x = %+.3g d)" % (R, d, xs[0] / d))
+             "from fluid_pathlines_<u>.csv" % (R, d))
 
 
 # ---------------------------------------------------------------- fig 11a

@@ -1,17 +1,22 @@
 """Reading the fluid-analogue outputs of ``granlift fluid ... --out DIR/fluid``
 (docs/fluid.md) for the microstructure figures.
 
-``DIR/fluid/fluid.csv``               one row per slip; its ``#`` line carries
-                                      rho_f, eta, a, gamma0, P0, wall, grid
+``DIR/fluid/fluid.csv``               one row per slip, with Re_i and C_D; its
+                                      ``#`` line carries d, rho, rho_f, eta, a,
+                                      gamma0, P0, wall, grid
 ``DIR/fluid/fluid_surface_<u>.csv``   surface map, columns of surface.csv
                                       (theta from +y, phi from +z towards +x;
                                       pressure absolute, P0 included)
 ``DIR/fluid/fluid_field_<u>.csv``     x,z,u,w,p on a regular grid of the y = 0
                                       plane (m, m/s in the intruder frame, Pa);
                                       points inside the sphere are left out
+``DIR/fluid/fluid_pathlines_<u>.csv`` pathlines of that plane (line,t,x,z),
+                                      integrated by the C++ (measure/pathlines)
+                                      as the granular pathlines.csv
 
 <u> is the slip velocity in m/s as ``{:g}`` writes it; u*_s is fluid.csv's
-slip_scaled.
+slip_scaled. Nothing here is computed from the files' numbers but their
+arrangement on grids and lines.
 """
 import glob
 import math
@@ -25,10 +30,8 @@ from .data import DataError, read_csv, to_float
 SURFACE_COLUMNS = ["theta", "phi", "nx", "ny", "nz", "area", "pressure", "shear_x",
                    "shear_y", "shear_z", "P_z", "tau_z", "sigma_z"]
 FIELD_COLUMNS = ["x", "z", "u", "w", "p"]
+PATHLINE_COLUMNS = ["line", "t", "x", "z"]
 
-# The paper's base case (d_i = 1.5 cm, d = 5 mm, gamma0 = 5 1/s), used only
-# where fluid.csv does not say.
-_DEFAULTS = {"a": 0.0075, "gamma0": 5.0, "P0": 1000.0, "d": 0.005}
 _META = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)=([^\s,;]+)")
 
 HOW = "granlift fluid CASE --slip LIST --out DIR/fluid writes them"
@@ -56,37 +59,48 @@ class FluidSet:
         self.dir = directory
         self.meta = {}
         self.table = None
-        path = os.path.join(directory, "fluid.csv")
-        if os.path.isfile(path):
-            with open(path, encoding="utf-8") as f:
+        self.path = os.path.join(directory, "fluid.csv")
+        if os.path.isfile(self.path):
+            with open(self.path, encoding="utf-8") as f:
                 for line in f:
-                    if not line.lstrip().startswith("#"):
-                        break
-                    for k, v in _META.findall(line):
-                        self.meta[k] = v
-            header, raw = read_csv(path)
+                    if line.lstrip().startswith("#"):
+                        for k, v in _META.findall(line):
+                            self.meta[k] = v
+            header, raw = read_csv(self.path)
             if "slip_velocity" in header:
                 self.table = {c: np.array([to_float(r[c]) for r in raw]) for c in header}
-        self.a = self._num("a")
-        self.gamma0 = self._num("gamma0")
-        self.P0 = self._num("P0")
         self.wall = self.meta.get("wall", "no-slip")
-        self.d = _DEFAULTS["d"]
-        if self.table is not None and "slip_scaled" in self.table:
-            u, us = self.table["slip_velocity"], self.table["slip_scaled"]
-            ok = np.isfinite(u) & np.isfinite(us) & (np.abs(us) > 0)
-            if ok.any():
-                k = int(np.argmax(ok))
-                d = u[k] / (self.gamma0 * us[k]) - 2 * self.a
-                if d > 0:
-                    self.d = float(d)
-        self.size_ratio = 2 * self.a / self.d
         self.surface_paths = self._files("fluid_surface_")
         self.field_paths = self._files("fluid_field_")
+        self.pathline_paths = self._files("fluid_pathlines_")
 
-    def _num(self, key):
+    def _num(self, key, what):
+        """The value of ``key=`` in fluid.csv's ``#`` line; DataError when
+        the file does not say (granlift fluid writes it)."""
         v = to_float(self.meta.get(key))
-        return v if math.isfinite(v) and v > 0 else _DEFAULTS[key]
+        if not (math.isfinite(v) and v > 0):
+            raise DataError("%s: its '#' line has no %s=%s (%s; rerun it)"
+                            % (self.path, key, what, HOW))
+        return v
+
+    @property
+    def a(self):
+        """Intruder radius a, m."""
+        return self._num("a", "intruder radius")
+
+    @property
+    def d(self):
+        """Bed particle diameter d of the case, m."""
+        return self._num("d", "bed diameter")
+
+    @property
+    def gamma0(self):
+        """Shear rate gamma0, 1/s."""
+        return self._num("gamma0", "shear rate")
+
+    @property
+    def size_ratio(self):
+        return 2 * self.a / self.d
 
     def _files(self, prefix):
         out = {}
@@ -99,13 +113,12 @@ class FluidSet:
     def slip_scaled(self, u):
         """u*_s of slip u from fluid.csv; DataError when the table or its
         row for u is missing."""
-        path = os.path.join(self.dir, "fluid.csv")
         if self.table is None or "slip_scaled" not in self.table:
-            raise DataError("%s: no slip_scaled column (or no table); %s" % (path, HOW))
+            raise DataError("%s: no slip_scaled column (or no table); %s" % (self.path, HOW))
         m = self._rows_at(u)
         if not m.any():
             raise DataError("%s: no row for slip_velocity %g (fluid_surface/field files "
-                            "for it exist)" % (path, u))
+                            "for it exist)" % (self.path, u))
         return float(self.table["slip_scaled"][m][0])
 
     def slips(self, kind="surface"):
@@ -146,6 +159,16 @@ class FluidSet:
             raise DataError("%s: not a regular x-z grid" % path)
         return xs, zs, out
 
+    def pathlines(self, u):
+        """[(t, x, z)] per line of fluid_pathlines_<u>.csv, or None when
+        there is no such file."""
+        path = self.pathline_paths.get(u)
+        if path is None:
+            return None
+        t = _read_columns(path, PATHLINE_COLUMNS)
+        return [(t["t"][m], t["x"][m], t["z"][m])
+                for m in (t["line"] == ln for ln in np.unique(t["line"]))]
+
 
 def fluid_set(ctx):
     """The FluidSet of DIR/fluid, or None when that directory is absent."""
@@ -162,78 +185,3 @@ def fluid_surfaces_or_reason(ctx, kind="surface"):
     if not fl.slips(kind):
         return None, "no fluid/fluid_%s_<u>.csv with u_s >= 0 (%s)" % (kind, HOW)
     return fl, None
-
-
-# ---------------------------------------------------------------- pathlines
-def _bilinear(xs, zs, g, x, z):
-    """g (nz x nx, nan -> 0) at points (x, z); nan outside the grid."""
-    hx, hz = xs[1] - xs[0], zs[1] - zs[0]
-    fx, fz = (x - xs[0]) / hx, (z - zs[0]) / hz
-    eps = 1e-6  # the grid's own end points, whatever the rounding
-    inside = (fx >= -eps) & (fx <= len(xs) - 1 + eps) & (fz >= -eps) & (fz <= len(zs) - 1 + eps)
-    fx, fz = np.where(inside, fx, 0.0), np.where(inside, fz, 0.0)
-    i = np.clip(np.floor(fx).astype(int), 0, len(xs) - 2)
-    j = np.clip(np.floor(fz).astype(int), 0, len(zs) - 2)
-    tx, tz = np.clip(fx - i, 0, 1), np.clip(fz - j, 0, 1)
-    v = ((1 - tx) * (1 - tz) * g[j, i] + tx * (1 - tz) * g[j, i + 1] +
-         (1 - tx) * tz * g[j + 1, i] + tx * tz * g[j + 1, i + 1])
-    return np.where(inside, v, np.nan)
-
-
-def pathlines(xs, zs, U, W, radius, seeds_z, t_max=20.0, dt=0.01, sub=4):
-    """RK4 pathlines of the (steady) field, seeded on the upstream edge at
-    the heights seeds_z (x = xs[0] where u > 0, xs[-1] where u < 0; seeds
-    with |u| below 1e-3 of the largest edge speed are left out). Points
-    inside the sphere (nan) count as at rest (no-slip wall). A line ends when
-    it leaves the grid, enters the sphere or after t_max. Returns a list of
-    (t, x, z) arrays, points every dt."""
-    U0, W0 = np.nan_to_num(U), np.nan_to_num(W)
-    xe = np.array([xs[0], xs[-1]])
-    zs_seed = np.asarray(seeds_z, float)
-    ue = [_bilinear(xs, zs, U0, np.full_like(zs_seed, x), zs_seed) for x in xe]
-    umax = max(np.nanmax(np.abs(ue[0])), np.nanmax(np.abs(ue[1])), 1e-300)
-    x0, z0 = [], []
-    for q, z in enumerate(zs_seed):
-        if ue[0][q] > 1e-3 * umax:
-            x0.append(xe[0])
-            z0.append(z)
-        elif ue[1][q] < -1e-3 * umax:
-            x0.append(xe[1])
-            z0.append(z)
-    if not x0:
-        return []
-    x, z = np.array(x0, float), np.array(z0, float)
-    # Start just inside the grid so the first step interpolates.
-    hx = xs[1] - xs[0]
-    x = np.where(x <= xs[0], xs[0] + 1e-6 * hx, xs[-1] - 1e-6 * hx)
-    alive = np.ones(len(x), bool)
-    tr_x, tr_z = [x.copy()], [z.copy()]
-    h = dt / sub
-
-    def vel(px, pz):
-        return _bilinear(xs, zs, U0, px, pz), _bilinear(xs, zs, W0, px, pz)
-
-    n_out = int(round(t_max / dt))
-    for _ in range(n_out):
-        for _s in range(sub):
-            k1 = vel(x, z)
-            k2 = vel(x + 0.5 * h * k1[0], z + 0.5 * h * k1[1])
-            k3 = vel(x + 0.5 * h * k2[0], z + 0.5 * h * k2[1])
-            k4 = vel(x + h * k3[0], z + h * k3[1])
-            nx = x + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            nz = z + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-            bad = ~(np.isfinite(nx) & np.isfinite(nz)) | (nx * nx + nz * nz < radius * radius)
-            alive &= ~bad
-            x = np.where(alive, nx, x)
-            z = np.where(alive, nz, z)
-        tr_x.append(np.where(alive, x, np.nan))
-        tr_z.append(np.where(alive, z, np.nan))
-        if not alive.any():
-            break
-    X, Z = np.array(tr_x), np.array(tr_z)
-    t = dt * np.arange(X.shape[0])
-    out = []
-    for q in range(X.shape[1]):
-        ok = np.isfinite(X[:, q])
-        out.append((t[ok], X[ok, q], Z[ok, q]))
-    return out

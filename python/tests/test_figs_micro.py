@@ -14,6 +14,9 @@ import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+import synth  # noqa: E402
 
 try:
     import numpy as np  # noqa: F401
@@ -69,11 +72,23 @@ def write_case(root, name, us, rotation="none", omega=0.0, R=2.0, d=0.005):
                 '</Collection>\n</VTKFile>\n')
 
 
+def fluid_lines(u, a=0.0075, g=5.0):
+    """Synthetic pathlines of slip u: straight lines at z = +-2a in the
+    undisturbed flow g z - u, entering at the inflow edge x = -+10a."""
+    lines = []
+    for z in (-2 * a, 2 * a):
+        v = g * z - u
+        x0 = -10 * a if v > 0 else 10 * a
+        lines.append([(0.01 * q, x0 + v * 0.01 * q, z) for q in range(20)])
+    return lines
+
+
 def write_fluid(root, slips=(0.0, 0.1, 0.5), nt=8, nph=16, table=True):
     """DIR/fluid as granlift fluid writes it (docs/fluid.md): fluid.csv with
     its units line, fluid_surface_<u>.csv on uniform-theta cells of the full
-    sphere and fluid_field_<u>.csv on a regular y = 0 grid (|x|, |z| <= 10a,
-    points inside the sphere left out). R = 3 (a = 7.5 mm, d = 5 mm)."""
+    sphere, fluid_field_<u>.csv on a regular y = 0 grid (|x|, |z| <= 10a,
+    points inside the sphere left out) and fluid_pathlines_<u>.csv
+    (fluid_lines). R = 3 (a = 7.5 mm, d = 5 mm)."""
     d = os.path.join(root, "fluid")
     os.makedirs(d, exist_ok=True)
     a, g, P0, dd = 0.0075, 5.0, 1000.0, 0.005
@@ -110,12 +125,11 @@ def write_fluid(root, slips=(0.0, 0.1, 0.5), nt=8, nph=16, table=True):
                     damp = 1 - a * a / r2
                     f.write("%.8g,%.8g,%.8g,%.8g,%.8g\n" % (
                         x, z, (g * z - u) * damp, 0.0, P0 + 3000 * (u / 0.5) * x * a / r2))
+        synth.write_fluid_pathlines(d, u, fluid_lines(u, a, g))
     if table:
         with open(os.path.join(d, "fluid.csv"), "w") as f:
-            f.write("# granlift fluid test: units ...; rho_f=1450 kg/m3 eta=77.65 Pa s a=0.0075 m "
-                    "gamma0=5 1/s P0=1000 Pa wall=no-slip grid=coarse outer_radius=200a\n")
-            f.write("slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
-                    "lift_positive_pressure\n")
+            f.write(synth.FLUID_COLUMNS + "\n")
+            f.write(synth.fluid_units_line(d=dd, a=a, g=g, P0=P0, eta=77.65))
             for r in rows:
                 f.write(",".join("%.10g" % v for v in r) + "\n")
 
@@ -163,6 +177,25 @@ class Ctx:
         self.written.append(p)
 
 
+class KeepCtx(Ctx):
+    """A Ctx that keeps each figure open (by stem) to inspect what it drew."""
+
+    def __init__(self, d, out):
+        super().__init__(d, out)
+        self.figures = {}
+
+    def save(self, fig, stem):
+        self.figures[stem] = fig
+        self.written.append(stem)
+
+
+def drawn_lines(fig):
+    """(x, y) data of every solid line ("-") on the figure's axes."""
+    import numpy as np
+    return [(np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float))
+            for ax in fig.axes for ln in ax.get_lines() if ln.get_linestyle() == "-"]
+
+
 @unittest.skipUnless(HAVE, "numpy/matplotlib missing")
 class MicroFigures(unittest.TestCase):
     def setUp(self):
@@ -207,8 +240,7 @@ class MicroFigures(unittest.TestCase):
         self.assertEqual(int(a["kind"][0]), 2)
 
     def test_granular_pathlines_are_read_not_integrated(self):
-        """fig9's granular row draws pathlines.csv (integrated by the C++)
-        and never calls the python integrator, which only the fluid row uses."""
+        """fig9's granular row draws pathlines.csv (integrated by the C++)."""
         from granlift_figures import figs_micro as fm, micro_data as md
         write_case(self.tmp, "u1", 1.0)
         lines = md.read_pathlines(md.MicroCase(os.path.join(self.tmp, "cases", "u1")))
@@ -216,14 +248,11 @@ class MicroFigures(unittest.TestCase):
         t, x, z = lines[1]
         self.assertEqual(len(t), 30)
         self.assertAlmostEqual(float(z[0]), 0.02)
-
-        def refuse(*a, **k):
-            raise AssertionError("granular pathlines integrated in python")
-        saved, fm.pathlines = fm.pathlines, refuse
-        try:
-            fm.fig9(Ctx(self.tmp, os.path.join(self.tmp, "figs")))
-        finally:
-            fm.pathlines = saved
+        ctx = KeepCtx(self.tmp, os.path.join(self.tmp, "figs"))
+        fm.fig9(ctx)
+        drawn = drawn_lines(ctx.figures["fig9_flow_field"])
+        self.assertTrue(any(np.allclose(xy[1], 0.02 / 0.005) and len(xy[0]) == 30
+                            for xy in drawn), "pathlines.csv's line at z = 0.02 m not drawn")
 
     def test_missing_summary_key_is_named(self):
         from granlift_figures import figs_micro as fm
@@ -279,7 +308,7 @@ class FluidFigures(unittest.TestCase):
         path = os.path.join(self.tmp, "fluid", "fluid.csv")
         with open(path) as f:
             lines = f.read().splitlines()
-        head = lines[1].split(",")
+        head = lines[0].split(",")
         k = head.index("lift_positive_pressure")
         for i, v in ((2, "0.0123"), (3, "-4.56")):
             row = lines[i].split(",")
@@ -350,19 +379,53 @@ class FluidFigures(unittest.TestCase):
         self.assertEqual(g["u"].shape, (81, 81))
         self.assertTrue(np.isnan(g["u"][40, 40]))  # inside the sphere
 
-    def test_pathlines_uniform_flow(self):
+    def test_fluid_pathlines_are_read_not_integrated(self):
+        """fig9's fluid row draws fluid_pathlines_<u>.csv (integrated by
+        granlift fluid) point for point, in units of fluid.csv's d; python has
+        no pathline integrator to fall back on."""
         import numpy as np
-        from granlift_figures.fluid_data import pathlines
-        xs = zs = np.linspace(-1, 1, 21)
-        U, W = np.full((21, 21), 0.5), np.zeros((21, 21))
-        U[10, 10] = np.nan  # a point "inside the sphere" is taken as at rest
-        lines = pathlines(xs, zs, U, W, 0.01, [0.5, -0.5], t_max=10)
-        self.assertEqual(len(lines), 2)
-        t, x, z = lines[0]
-        np.testing.assert_allclose(x, -1 + 0.5 * t, atol=1e-5)
-        np.testing.assert_allclose(z, 0.5)
-        self.assertLess(t[-1], 4.01)  # left the grid at x = 1 after 4 s
+        from granlift_figures import figs_micro as fm, fluid_data
+        write_fluid(self.tmp, slips=(0.0, 0.1))
+        self.assertFalse(hasattr(fluid_data, "pathlines"))
+        self.assertFalse(hasattr(fm, "pathlines"))
+        fl = fluid_data.FluidSet(os.path.join(self.tmp, "fluid"))
+        want = fluid_lines(0.1)
+        got = fl.pathlines(0.1)
+        self.assertEqual(len(got), len(want))
+        np.testing.assert_allclose(got[1][1], [p[1] for p in want[1]], rtol=1e-8)
+        ctx = KeepCtx(self.tmp, os.path.join(self.tmp, "figs"))
+        fm.fig9(ctx)
+        drawn = drawn_lines(ctx.figures["fig9_flow_field"])
+        for u in (0.0, 0.1):
+            for line in fluid_lines(u):
+                x = np.array([p[1] for p in line]) / 0.005
+                z = np.array([p[2] for p in line]) / 0.005
+                self.assertTrue(any(len(dx) == len(x) and np.allclose(dx, x) and np.allclose(dz, z)
+                                    for dx, dz in drawn),
+                                "u_s = %g: line at z = %g d not drawn from the file" % (u, z[0]))
+        # Without the file the panel has no pathlines, and a note says why.
+        os.remove(os.path.join(self.tmp, "fluid", "fluid_pathlines_0.1.csv"))
+        ctx = KeepCtx(self.tmp, os.path.join(self.tmp, "figs"))
+        fm.fig9(ctx)
+        self.assertTrue(any("has no fluid_pathlines_0.1.csv" in n for n in ctx.notes), ctx.notes)
+        n_drawn = len(drawn_lines(ctx.figures["fig9_flow_field"]))
+        self.assertEqual(n_drawn, len(drawn) - len(fluid_lines(0.1)))
 
+    def test_fluid_set_needs_the_files_parameters(self):
+        """a, d and gamma0 are fluid.csv's ('#' line), never defaults: a file
+        without them is named when they are needed."""
+        from granlift_figures.data import DataError
+        from granlift_figures.fluid_data import FluidSet
+        write_fluid(self.tmp, slips=(0.0, 0.1))
+        path = os.path.join(self.tmp, "fluid", "fluid.csv")
+        with open(path) as f:
+            text = f.read()
+        with open(path, "w") as f:
+            f.write(text.replace(" d=0.005 m", " d_i=0.015 m").replace("a=0.0075", "a=0.006"))
+        fl = FluidSet(os.path.join(self.tmp, "fluid"))
+        self.assertAlmostEqual(fl.a, 0.006)
+        with self.assertRaisesRegex(DataError, r"fluid\.csv: its '#' line has no d=bed diameter"):
+            fl.size_ratio
 
 if __name__ == "__main__":
     unittest.main()

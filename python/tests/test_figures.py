@@ -175,7 +175,7 @@ class PartialAndBadInput(unittest.TestCase):
             for k in [k for k in row if "drag" in k]:
                 del row[k]
         b.write(d)
-        synth.write_fluid(d, drag_law=True)
+        synth.write_fluid(d)
         p = run_script(d, "--format", "png", "--only", "fig2,fig6")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertRegex(p.stdout, r"(?m)^fig6: wrote .*fig6_drag_coefficient\.png$")
@@ -183,7 +183,7 @@ class PartialAndBadInput(unittest.TestCase):
                       p.stdout)
         self.assertNotIn("fig2: no CFD points", p.stdout)
         check_png(self, os.path.join(d, "figures", "fig6_drag_coefficient.png"))
-        synth.write_fluid(d)  # as granlift fluid writes it today: no C_D, Re_i
+        synth.write_fluid(d, drag_law=False)  # an older fluid.csv: no C_D, Re_i
         p = run_script(d, "--format", "png", "--only", "fig6")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertRegex(p.stdout, r"(?m)^fig6: skipped, results\.csv has no column "
