@@ -164,10 +164,11 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
         opt->case_path, d, rho, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall,
         explicit_grid ? "explicit" : opt->grid, est.grid.n_r, est.grid.n_theta, est.grid.n_phi, opt->far_field,
         opt->outer_radius, opt->outer_condition);
-    // Pathlines as the granular ones (cell/run_case.cpp): the fig-9 seeding.
+    // Pathlines with the fig-9 seeding of the granular ones (measure::fig9_seeding),
+    // on the edges of the sampled window |x| <= field_half_width a.
     const auto pathline_description = fmt::format(
-        "pathlines of the y = 0 plane velocity relative to the intruder (RK4, bilinear between the "
-        "fluid_field points); t from the seed; seeded on the inflow edge x = -+{:g} m as the granular pathlines.csv",
+        "pathlines of the y = 0 plane velocity relative to the intruder (RK4, bilinear between "
+        "the fluid_field points); t from the seed; seeds on the inflow edge x = -+{:g} m",
         base.field_half_width * f.radius);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t q = 0; q < slips.size(); ++q) {
