@@ -18,6 +18,7 @@
 #include "cell/summary.hpp"
 #include "io/atomic_file.hpp"
 #include "measure/microstructure.hpp"
+#include "measure/pathlines.hpp"
 #include "measure/velocity_profile.hpp"
 
 namespace granlift::cell {
@@ -57,10 +58,12 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                           ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / sim.dt))
                           : 0;
   ms.dt = sim.dt;
-  ms.path_spacing = 0.25 * sc0.d_i;
-  // Seeds up to above the zero-velocity plane z = u_s / gamma0 (fig 9).
-  ms.path_z_max = std::max(2.5 * sc0.d_i, 1.2 * std::abs(c.flow.slip_velocity) / c.flow.shear_rate +
-                                              2.0 * sc0.d);
+  // Pathline seeds of fig 9, the same rule as the fluid's (measure/pathlines.hpp).
+  const auto seeding = measure::fig9_seeding(sc0.d_i, sc0.d, c.flow.slip_velocity, c.flow.shear_rate);
+  ms.path_spacing = seeding.spacing;
+  ms.path_z_max = seeding.z_max;
+  ms.path_t_max = seeding.t_max;
+  ms.path_dt = seeding.dt;
   measure::Microstructure micro(ms);
   // Mean velocity profile u(z) over the measure phase, bins of d.
   const double hz = 0.5 * sc0.height + 2.0 * sc0.d;
