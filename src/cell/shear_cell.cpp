@@ -187,7 +187,8 @@ void ShearCell::write_checkpoint(const std::string& path,
   h["wall_protocol"] = {{"half_gap", ps.walls.half_gap},       {"velocity", ps.walls.velocity},
                         {"mass", ps.walls.mass},               {"gap_sum", ps.gap_sum},
                         {"gap_time", ps.gap_time},             {"target_half_gap", ps.target_half_gap},
-                        {"gap_frozen", ps.gap_frozen},         {"gap_final", ps.gap_final}};
+                        {"gap_frozen", ps.gap_frozen},         {"gap_final", ps.gap_final},
+                        {"phase1_gap_sum", ps.phase1_gap_sum}, {"phase1_gap_time", ps.phase1_gap_time}};
   h["forces"] = {{"intruder", {ifx_, ify_, ifz_, ity_}},
                  {"walls", {wall_fz_top_, wall_fz_bottom_, wall_fx_top_, wall_fx_bottom_}}};
   h["counts"] = {{"bed", counts_.bed}, {"wall", counts_.wall}, {"total", counts_.total}};
@@ -231,6 +232,8 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
     ps.target_half_gap = w.at("target_half_gap").get<double>();
     ps.gap_frozen = w.at("gap_frozen").get<bool>();
     ps.gap_final = w.at("gap_final").get<bool>();
+    ps.phase1_gap_sum = w.at("phase1_gap_sum").get<double>();
+    ps.phase1_gap_time = w.at("phase1_gap_time").get<double>();
     const auto& fi = h.at("forces").at("intruder");
     const auto& fw = h.at("forces").at("walls");
     ifx_ = fi.at(0); ify_ = fi.at(1); ifz_ = fi.at(2); ity_ = fi.at(3);

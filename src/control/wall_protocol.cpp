@@ -14,8 +14,10 @@ double GapSelection::window_start(double Tp) const {
 }
 
 double WallProtocol::relax_time() const {
-  return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 20.0);
+  return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 80.0);
 }
+
+double WallProtocol::servo_time() const { return selection_.servo_time; }
 
 void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double fb) {
   auto& s = state_;
@@ -34,6 +36,8 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
   }
   if (!s.gap_frozen) {
     s.target_half_gap = s.gap_time > 0 ? s.gap_sum / s.gap_time : w.half_gap;
+    s.phase1_gap_sum = s.gap_sum;
+    s.phase1_gap_time = s.gap_time;
     s.gap_frozen = true;
   }
   const double since = t - Tp;
@@ -45,7 +49,7 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
     // the gap at which the mean pressure is P0.
     const double P0 = w.pressure;
     const double p_now = w.wall_pressure(ft, fb);
-    w.velocity = w.half_gap * (p_now - P0) / (selection_.stiffness * P0 * selection_.servo_time);
+    w.velocity = w.half_gap * (p_now - P0) / (selection_.stiffness * P0 * servo_time());
     if (since >= servo_average_start()) {
       s.gap_sum += w.half_gap * dt;
       s.gap_time += dt;
@@ -53,8 +57,13 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
     return;
   }
   if (since >= servo_end() && !s.gap_final) {
-    // Both windows together: the fixed-volume gap.
-    s.target_half_gap = s.gap_time > 0 ? s.gap_sum / s.gap_time : w.half_gap;
+    // Both windows together: the fixed-volume gap. A phase 1 too short for
+    // the bed to finish compacting biases its window towards a wide gap;
+    // then the servo's window alone counts (it has followed the compaction).
+    const bool phase1_developed = selection_.window_start(Tp) >= selection_.compaction_time;
+    const double sum = phase1_developed ? s.gap_sum : s.gap_sum - s.phase1_gap_sum;
+    const double time = phase1_developed ? s.gap_time : s.gap_time - s.phase1_gap_time;
+    s.target_half_gap = time > 0 ? sum / time : w.half_gap;
     s.gap_final = true;
   }
   // Relax to the target gap, then hold it. The final relaxation takes at

@@ -31,6 +31,7 @@ struct WallProtocolState {
   WallPair walls;
   double gap_sum = 0;          // time integral of h over the averaging windows, m s
   double gap_time = 0;         // length of those windows so far, s
+  double phase1_gap_sum = 0, phase1_gap_time = 0;  // phase 1's share of the two, m s and s
   double target_half_gap = 0;  // the gap the walls are relaxing to or held at, m
   bool gap_frozen = false;     // phase 1 is over
   bool gap_final = false;      // the fixed-volume gap is chosen
@@ -72,6 +73,11 @@ class WallProtocol {
   // gap until relax_end, slow servo until servo_end (gap averaged over its
   // second half), relaxation to the chosen gap, then fixed.
   double relax_time() const;
+  // The servo's response time. Not shortened for short settle phases: the
+  // bed's pressure answers a gap change with a delay of a few hundredths of
+  // a second, and a faster servo overshoots (measured: +13 % at settle 0.25 s
+  // with settle/8).
+  double servo_time() const;
   double servo_end() const { return 0.75 * phases_.settle_time; }
   double servo_average_start() const { return 0.5 * (10.0 * relax_time() + servo_end()); }
 
