@@ -3,6 +3,8 @@
 // crossing, so a wrong grouping, window or propagation changes the numbers.
 #include <gtest/gtest.h>
 
+#include "../common/csv.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -75,18 +77,7 @@ void write_base_set(const fs::path& dir, const Point& proto, const std::string& 
   }
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out{""};
-  bool q = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (q && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-    else if (c == '"') q = !q;
-    else if (c == ',' && !q) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
+using granlift::test_support::split_csv;
 
 // fits.csv as {set id: {column: cell}}, with the header.
 struct Table {

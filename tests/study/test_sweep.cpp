@@ -3,6 +3,8 @@
 // thread counts, a real kill-and-restart, and gathering results.csv.
 #include <gtest/gtest.h>
 
+#include "../common/csv.hpp"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -86,19 +88,7 @@ st::SweepOptions options(const fs::path& out, const fs::path& runner, int jobs =
   return o;
 }
 
-// One CSV line -> cells (RFC 4180 quoting).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out{""};
-  bool q = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (q && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-    else if (c == '"') q = !q;
-    else if (c == ',' && !q) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
+using granlift::test_support::split_csv;
 
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << "text: " << (msg)
 
