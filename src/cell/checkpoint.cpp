@@ -113,8 +113,9 @@ class Reader {
   const char* end_;
 };
 
-std::uint32_t crc32_of(const char* data, std::size_t n) {
-  uLong crc = crc32(0L, Z_NULL, 0);
+// CRC-32 of `n` bytes, continuing from `start` (the CRC of the bytes before).
+std::uint32_t crc32_of(const char* data, std::size_t n, std::uint32_t start = 0) {
+  uLong crc = start;
   while (n > 0) {
     const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
     crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
@@ -154,17 +155,21 @@ void write_checkpoint_file(const std::string& path, const nlohmann::json& header
   });
   w.record("extra", extra.data(), extra.size());
 
+  // Prefix, payload and checksum go out in pieces: the payload (tens of
+  // MB for R = 3) is not copied again.
   const std::string& payload = w.bytes();
-  std::string file(kMagic, sizeof kMagic);
+  std::string prefix(kMagic, sizeof kMagic);
   const std::uint32_t version = kCheckpointFormat, bom = kByteOrderMark;
   const std::uint64_t len = payload.size();
-  file.append(reinterpret_cast<const char*>(&version), sizeof version);
-  file.append(reinterpret_cast<const char*>(&bom), sizeof bom);
-  file.append(reinterpret_cast<const char*>(&len), sizeof len);
-  file += payload;
-  const std::uint32_t crc = crc32_of(file.data(), file.size());
-  file.append(reinterpret_cast<const char*>(&crc), sizeof crc);
-  io::write_file_atomically(path, file);
+  prefix.append(reinterpret_cast<const char*>(&version), sizeof version);
+  prefix.append(reinterpret_cast<const char*>(&bom), sizeof bom);
+  prefix.append(reinterpret_cast<const char*>(&len), sizeof len);
+  const std::uint32_t crc = crc32_of(payload.data(), payload.size(), crc32_of(prefix.data(), prefix.size()));
+  io::write_file_atomically(path, [&](std::ostream& o) {
+    o.write(prefix.data(), static_cast<std::streamsize>(prefix.size()));
+    o.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+    o.write(reinterpret_cast<const char*>(&crc), sizeof crc);
+  });
 }
 
 CheckpointData read_checkpoint_file(const std::string& path) {

@@ -17,8 +17,6 @@ double WallProtocol::relax_time() const {
   return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 80.0);
 }
 
-double WallProtocol::servo_time() const { return selection_.servo_time; }
-
 void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double fb) {
   auto& s = state_;
   auto& w = s.walls;
@@ -49,7 +47,7 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
     // the gap at which the mean pressure is P0.
     const double P0 = w.pressure;
     const double p_now = w.wall_pressure(ft, fb);
-    w.velocity = w.half_gap * (p_now - P0) / (selection_.stiffness * P0 * servo_time());
+    w.velocity = w.half_gap * (p_now - P0) / (selection_.stiffness * P0 * selection_.servo_time);
     if (since >= servo_average_start()) {
       s.gap_sum += w.half_gap * dt;
       s.gap_time += dt;

@@ -43,7 +43,11 @@ struct GapSelection {
   // measured 100-160 at R = 1, P0 = 1000 Pa, gamma0 = 5 1/s: sets the slow
   // servo's gain so that a pressure error decays in about `servo_time`.
   double stiffness = 100.0;
-  double servo_time = 0.25;  // s, a little longer than the pressure's correlation time
+  // s, a little longer than the pressure's correlation time. Not shortened
+  // for short settle phases: the bed's pressure answers a gap change with a
+  // delay of a few hundredths of a second, and a faster servo overshoots
+  // (+13 % at settle 0.25 s with settle/8).
+  double servo_time = 0.25;
   // The bed compacts from its lattice start for about this long (measured
   // at R = 1); phase 1's averaging window starts after it, and in the
   // second half of the phase, but no later than its last quarter.
@@ -73,11 +77,6 @@ class WallProtocol {
   // gap until relax_end, slow servo until servo_end (gap averaged over its
   // second half), relaxation to the chosen gap, then fixed.
   double relax_time() const;
-  // The servo's response time. Not shortened for short settle phases: the
-  // bed's pressure answers a gap change with a delay of a few hundredths of
-  // a second, and a faster servo overshoots (measured: +13 % at settle 0.25 s
-  // with settle/8).
-  double servo_time() const;
   double servo_end() const { return 0.75 * phases_.settle_time; }
   double servo_average_start() const { return 0.5 * (10.0 * relax_time() + servo_end()); }
 
