@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cell/wall_pressure_check.hpp"
 #include "stats/correlated_mean.hpp"
 #include "theory/granular_scaling.hpp"
 
@@ -98,14 +99,10 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
       {"wall_pressure", Pw / c.flow.pressure},
       {"wall_pressure_sem", or_null(sPw / c.flow.pressure)}};
   // The fixed-volume pressure against P0 (paper, Methods: within 1 %):
-  // within max(1 % P0, 2 SE) counts as reproduced.
-  {
-    const double P0 = c.flow.pressure;
-    const double tol = std::max(0.01 * P0, std::isfinite(sPw) ? 2.0 * sPw : 0.0);
-    j["measure"]["wall_pressure_check"] = {{"relative_deviation", (Pw - P0) / P0},
-                                           {"tolerance", tol},
-                                           {"within", std::abs(Pw - P0) <= tol}};
-  }
+  // within max(1 % P0, 2 SE) counts as reproduced, the SE counting both the
+  // measure phase's and the gap selection's errors (cell/wall_pressure_check.hpp).
+  j["measure"]["wall_pressure_check"] = to_json(check_wall_pressure(
+      Pw, sPw, c.flow.pressure, gap_selection_sem(samples, cell.wall_protocol())));
   // Drag law (Sec. 3.2): C_D = 8|F_D|/(rho pi d_i^2 u_s^2), Re_i = rho d_i u_s / eta.
   const double rho = c.bed.density;
   const double CD = us != 0 ? theory::drag_coefficient(FD, rho, sc.d_i, us) : NAN;

@@ -41,10 +41,11 @@ std::string fmt_summary(const nlohmann::json& j) {
   const auto& check = j["measure"]["wall_pressure_check"];
   if (check.is_object() && !check["within"].get<bool>())
     s += fmt::format("  warning: the fixed-volume wall pressure is {:+.1f} % off P0, beyond "
-                     "max(1 %, 2 SE) = {:.3g} Pa: its forces scaled by P0 and by the measured "
+                     "max(1 %, 2 SE) = {:.1f} % (SE of the measure phase and of the gap selection): its forces scaled by P0 and by the measured "
                      "pressure differ (scaled.lift_by_wall_pressure); phases shorter than the bed's "
                      "compaction (about 1 s) leave it low (docs/shear-cell.md)\n",
-                     100.0 * check["relative_deviation"].get<double>(), check["tolerance"].get<double>());
+                     100.0 * check["relative_deviation"].get<double>(),
+                     100.0 * check["tolerance"].get<double>());
   return s;
 }
 }  // namespace

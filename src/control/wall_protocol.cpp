@@ -13,6 +13,21 @@ double GapSelection::window_start(double Tp) const {
   return std::max(0.5 * Tp, std::min(compaction_time, 0.75 * Tp));
 }
 
+bool WallProtocol::phase1_counts() const {
+  // A phase 1 too short for the bed to finish compacting biases its window
+  // towards a wide gap; then the servo's window alone counts (it has
+  // followed the compaction).
+  return selection_.window_start(phases_.pressure_time) >= selection_.compaction_time;
+}
+
+std::vector<TimeWindow> WallProtocol::gap_windows() const {
+  const double Tp = phases_.pressure_time;
+  std::vector<TimeWindow> w;
+  if (phase1_counts() && Tp > 0) w.push_back({selection_.window_start(Tp), Tp});
+  if (servo_end() > servo_average_start()) w.push_back({Tp + servo_average_start(), Tp + servo_end()});
+  return w;
+}
+
 double WallProtocol::relax_time() const {
   return std::min(0.02, std::max(phases_.settle_time, 1e-12) / 80.0);
 }
@@ -55,10 +70,8 @@ void WallProtocol::update(std::uint64_t step_count, double dt, double ft, double
     return;
   }
   if (since >= servo_end() && !s.gap_final) {
-    // Both windows together: the fixed-volume gap. A phase 1 too short for
-    // the bed to finish compacting biases its window towards a wide gap;
-    // then the servo's window alone counts (it has followed the compaction).
-    const bool phase1_developed = selection_.window_start(Tp) >= selection_.compaction_time;
+    // Both windows together: the fixed-volume gap (gap_windows()).
+    const bool phase1_developed = phase1_counts();
     const double sum = phase1_developed ? s.gap_sum : s.gap_sum - s.phase1_gap_sum;
     const double time = phase1_developed ? s.gap_time : s.gap_time - s.phase1_gap_time;
     s.target_half_gap = time > 0 ? sum / time : w.half_gap;

@@ -8,6 +8,7 @@
 // middle of phase 2; the last quarter of phase 2 and all of phase 3 are at that
 // gap. docs/shear-cell.md gives the measurements behind this choice.
 #include <cstdint>
+#include <vector>
 
 #include "control/wall_pair.hpp"
 
@@ -38,6 +39,12 @@ struct WallProtocolState {
 };
 
 // Tuning of the fixed-volume gap selection (docs/shear-cell.md).
+// A stretch of time, s since the start of the run.
+struct TimeWindow {
+  double start = 0, end = 0;
+  double length() const { return end - start; }
+};
+
 struct GapSelection {
   // Nominal stiffness -d ln P / d ln h of the sheared bed at fixed volume,
   // measured 100-160 at R = 1, P0 = 1000 Pa, gamma0 = 5 1/s: sets the slow
@@ -70,6 +77,12 @@ class WallProtocol {
   const Phases& phases() const { return phases_; }
   void set_measure_time(double t) { phases_.measure_time = t; }
   const WallProtocolState& state() const { return state_; }
+  // The windows whose time-averaged gap becomes the fixed-volume gap, in
+  // the order they are averaged (phase 1's developed part when it counts,
+  // then the slow servo's second half); the gap is their time-weighted mean.
+  std::vector<TimeWindow> gap_windows() const;
+  // -d ln P / d ln h used to turn a gap error into a pressure error.
+  double stiffness() const { return selection_.stiffness; }
   void restore(const WallProtocolState& s) { state_ = s; }
 
  private:
@@ -77,6 +90,7 @@ class WallProtocol {
   // gap until relax_end, slow servo until servo_end (gap averaged over its
   // second half), relaxation to the chosen gap, then fixed.
   double relax_time() const;
+  bool phase1_counts() const;
   double servo_end() const { return 0.75 * phases_.settle_time; }
   double servo_average_start() const { return 0.5 * (10.0 * relax_time() + servo_end()); }
 
