@@ -2,6 +2,7 @@
 // (examples/paper-claims.toml) judged against a study directory, as a
 // self-contained HTML page and a Markdown version beside it (docs/report.md).
 
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -34,8 +35,21 @@ struct ReportOptions {
   std::string study;
   std::string out = "report.html";
   std::string figures;
+  std::string markdown;  // default: report.md beside `out`
   bool no_figures = false;
 };
+
+// "Made <UTC time> by granlift <version> with `granlift report ...`".
+std::string report_stamp(const ReportOptions& o) {
+  std::string cmd = "granlift report " + o.dir;
+  if (!o.claims.empty()) cmd += " --claims " + o.claims;
+  if (!o.study.empty()) cmd += " --study " + o.study;
+  if (o.no_figures) cmd += " --no-figures";
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  return fmt::format("Made {} by granlift {} with `{}`.", when, GRANLIFT_VERSION, cmd);
+}
 
 // Runs `granlift figures DIR --out FIGDIR --format png` (output discarded);
 // returns its exit status, -1 if it could not start.
@@ -111,9 +125,12 @@ int run_report(const ReportOptions& o) {
     in.figures_note = "Figures left out (--no-figures).";
   }
   const fs::path out(o.out);
-  const fs::path md = out.parent_path() / "report.md";
+  const fs::path md = o.markdown.empty() ? out.parent_path() / "report.md" : fs::path(o.markdown);
+  in.stamp = report_stamp(o);
   int rc = 0;
   try {
+    for (const auto& f : {out, md})
+      if (f.has_parent_path()) fs::create_directories(f.parent_path());
     io::write_file_atomically(out.string(), report::render_html(in));
     io::write_file_atomically(md.string(), report::render_markdown(in, fs::absolute(md).parent_path(), link));
   } catch (const std::exception& e) {
@@ -154,6 +171,7 @@ void add_report_command(CLI::App& app, CommandContext& ctx) {
                   "study file that made STUDY_DIR (default: the one named in STUDY_DIR/study.json)");
   cmd->add_option("--out", o->out, "HTML file to write; report.md goes beside it")->capture_default_str();
   cmd->add_option("--figures", o->figures, "folder of PNG figures (default STUDY_DIR/figures, else drawn now)");
+  cmd->add_option("--markdown", o->markdown, "Markdown file to write (default: report.md beside --out)");
   cmd->add_flag("--no-figures", o->no_figures, "leave the figures out");
   cmd->footer("Exit 0 when the report is written (whatever the verdicts), 1 if it cannot be written, "
               "2 for bad input (the message names the file, key and value). See docs/report.md.");

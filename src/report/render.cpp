@@ -198,6 +198,7 @@ std::string render_html(const PageInputs& in) {
   h += "<title>granlift report: " + esc(in.data->dir.string()) + "</title>\n";
   h += "<style>" + std::string(kStyle) + "</style></head><body>\n";
   h += "<h1>The paper's claims against granlift</h1>\n";
+  if (!in.stamp.empty()) h += fmt::format("<p class=\"small\">{}</p>\n", esc(in.stamp));
   h += fmt::format("<p>Study directory <code>{}</code>; claims <code>{}</code>; {}.<br>{}</p>\n",
                    esc(in.data->dir.string()), esc(in.claims->source), esc(in.data->study_note),
                    esc(in.figures_note));
@@ -285,6 +286,7 @@ std::string render_markdown(const PageInputs& in, const fs::path& md_dir, bool l
   for (const auto& [name, c] : missing) missing_ps += c->particle_steps;
   std::string m;
   m += "# The paper's claims against granlift\n\n";
+  if (!in.stamp.empty()) m += fmt::format("{}\n\n", in.stamp);
   m += fmt::format("Study directory `{}`; claims `{}`; {}. {}\n\n", in.data->dir.string(),
                    in.claims->source, in.data->study_note, in.figures_note);
   m += fmt::format("{} pass, {} fail, {} not run, {} not measurable yet, of {} claims. Cases still to "

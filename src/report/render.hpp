@@ -20,6 +20,7 @@ struct PageInputs {
   const std::vector<ClaimResult>* results = nullptr;
   std::map<std::string, std::filesystem::path> figures;  // name -> PNG
   std::string figures_note;                              // where they came from
+  std::string stamp;  // when, by which build and by which command the page was made
 };
 
 std::string render_html(const PageInputs& in);

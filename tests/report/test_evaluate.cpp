@@ -306,6 +306,13 @@ TEST_F(SyntheticStudy, HtmlIsSelfContained) {
   EXPECT_NE(md.find("](figs/fig2_lift_vs_slip.png)"), std::string::npos);
 }
 
+TEST_F(SyntheticStudy, PagesCarryTheirStamp) {
+  auto in = page(claims, data, results, dir / "figs");
+  in.stamp = "Made 2026-12-21 by granlift 9.9 with `granlift report x`.";
+  EXPECT_NE(render_markdown(in, dir, false).find(in.stamp), std::string::npos);
+  EXPECT_NE(render_html(in).find("granlift 9.9 with `granlift report x`"), std::string::npos);
+}
+
 TEST(Base64, KnownValues) {
   EXPECT_EQ(base64(""), "");
   EXPECT_EQ(base64("f"), "Zg==");
