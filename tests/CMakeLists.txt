@@ -25,3 +25,12 @@ foreach(part ${parts})
     gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${part})
   endif()
 endforeach()
+# A study on a real one-node Slurm: `granlift sweep --prepare`, sbatch, scancel,
+# gather (tests/study/slurm_study_test.sh). Opt-in with GRANLIFT_SLURM_TEST=1
+# (root, slurm-wlm, munge; it starts daemons); skipped otherwise.
+foreach(mode submit resubmit)
+  add_test(NAME slurm_study_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study/slurm_study_test.sh $<TARGET_FILE:granlift> ${mode})
+  set_tests_properties(slurm_study_${mode} PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm
+                       LABELS study TIMEOUT 600)
+endforeach()

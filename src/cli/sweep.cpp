@@ -1,6 +1,9 @@
 // `granlift sweep STUDY.toml --out DIR`: expands a study into cases and runs
-// each as its own `granlift run` process (see docs/studies.md).
+// each as its own `granlift run` process (see docs/studies.md); with
+// `--prepare DIR` it writes them for Slurm or GNU parallel instead
+// (docs/cluster.md).
 #include <iostream>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -10,6 +13,7 @@
 #include "study/cost.hpp"
 #include "study/dry_run.hpp"
 #include "study/gather.hpp"
+#include "study/prepare.hpp"
 #include "study/study.hpp"
 #include "study/sweep.hpp"
 
@@ -23,7 +27,26 @@ struct SweepArgs {
   bool dry_run = false;
   bool gather_only = false;
   double rate = study::kDefaultRate;
+  std::string prepare;
+  int ranks = 1;
+  int threads = 1;
 };
+
+void print_prepared(const study::Study& s, const SweepArgs& a, const study::PrepareReport& r) {
+  const auto dir = std::filesystem::absolute(a.prepare).lexically_normal().string();
+  std::cerr << fmt::format("[sweep] prepared {} cases in {}: {} finished already, {} to resume, "
+                           "{} to start; {} rank(s) of {} thread(s) per case\n",
+                           r.total, dir, r.finished, r.to_resume, r.to_start, a.ranks, a.threads);
+  for (const auto& k : r.kept_threads)
+    std::cerr << fmt::format("granlift sweep: warning: {}: kept its case.toml, whose checkpoint "
+                             "was written with that thread count (a checkpoint resumes only its "
+                             "own case)\n", k);
+  std::cerr << fmt::format("[sweep] Slurm:        sbatch {}/sweep.sbatch   (array 0-{}; task "
+                           "output in {}/slurm/)\n", dir, r.total - 1, dir)
+            << fmt::format("[sweep] GNU parallel: parallel --jobs N < {}/commands.txt\n", dir)
+            << fmt::format("[sweep] afterwards:   granlift sweep {} --out {} --gather-only\n",
+                           s.source.string(), dir);
+}
 }  // namespace
 
 void add_sweep_command(CLI::App& app, CommandContext& ctx) {
@@ -33,8 +56,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       "Run a study: every case of STUDY.toml as a separate `granlift run` in DIR/cases/<name>/, "
       "then gather DIR/results.csv and DIR/fits.csv");
   cmd->add_option("study", a->study, "study file (TOML; see docs/studies.md)")->required();
-  cmd->add_option("--out", a->out, "output directory DIR (required unless --dry-run)");
-  cmd->add_option("--jobs", a->jobs, "cases run at once (each gets cores/jobs threads)")
+  auto* out = cmd->add_option("--out", a->out, "output directory DIR (required unless --dry-run)");
+  auto* jobs = cmd->add_option("--jobs", a->jobs, "cases run at once (each gets cores/jobs threads)")
       ->check(CLI::Range(1, 4096).description("an integer in [1, 4096]"));
   auto* dry = cmd->add_flag("--dry-run", a->dry_run,
                             "list the cases with their estimated cost; run nothing");
@@ -42,12 +65,25 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
                             "only (re)write DIR/results.csv and DIR/fits.csv from "
                             "DIR/cases/*/summary.json");
   dry->excludes(gat);
+  auto* prep = cmd->add_option("--prepare", a->prepare,
+                               "write every case and a Slurm array script (DIR/sweep.sbatch) "
+                               "and a GNU parallel command list (DIR/commands.txt) into DIR; "
+                               "run nothing (docs/cluster.md)");
+  auto* ranks = cmd->add_option("--ranks", a->ranks, "with --prepare: MPI ranks per case "
+                                                     "(mpirun -np R when R > 1; default 1)")
+                    ->check(CLI::Range(1, 1 << 20).description("an integer in [1, 1048576]"));
+  auto* threads = cmd->add_option("--threads", a->threads,
+                                  "with --prepare: OpenMP threads per rank (default 1)")
+                      ->check(CLI::Range(1, 4096).description("an integer in [1, 4096]"));
+  prep->excludes(out)->excludes(jobs)->excludes(dry)->excludes(gat);
+  ranks->needs(prep);
+  threads->needs(prep);
   cmd->add_option("--rate", a->rate,
                   "nominal speed for cost estimates, particle-steps/s per run (default 2e6)")
       ->check(CLI::PositiveNumber.description("a number > 0"));
   cmd->callback([a, &ctx]() {
-    if (a->out.empty() && !a->dry_run)
-      throw CLI::RequiredError("--out DIR is required (except with --dry-run)");
+    if (a->out.empty() && !a->dry_run && a->prepare.empty())
+      throw CLI::RequiredError("--out DIR is required (except with --dry-run or --prepare DIR)");
     study::Study s;
     try {
       s = study::load_study(a->study);
@@ -58,6 +94,20 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
     }
     if (a->dry_run) {
       study::print_dry_run(s, a->rate, std::cout, a->out);
+      return;
+    }
+    if (!a->prepare.empty()) {
+      try {
+        study::PrepareOptions opt;
+        opt.out = a->prepare;
+        opt.ranks = a->ranks;
+        opt.threads = a->threads;
+        print_prepared(s, *a, study::prepare_study(s, opt));
+        ctx.exit_code = 0;
+      } catch (const std::exception& e) {  // StudyError, or a file that cannot be written
+        std::cerr << "granlift sweep: error: " << e.what() << "\n";
+        ctx.exit_code = 1;
+      }
       return;
     }
     try {

@@ -83,14 +83,14 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     nlohmann::json doc = nlohmann::json::object();
     if (status == "done") {
       try {
-        std::ifstream in(d / "summary.json");
+        std::ifstream in(d / kSummaryFile);
         doc = nlohmann::json::parse(in);
         if (!doc.is_object()) throw std::runtime_error("not a JSON object");
         ++rep.done;
         if (auto p = lift_point(name, doc)) points.push_back(std::move(*p));
         else ++rep.fit_left_out;
       } catch (const std::exception& e) {
-        rep.problems.push_back(fmt::format("{}: {}", (d / "summary.json").string(), e.what()));
+        rep.problems.push_back(fmt::format("{}: {}", (d / kSummaryFile).string(), e.what()));
         status = "invalid";
         doc = nlohmann::json::object();
       }
@@ -98,10 +98,10 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     if (!doc.contains("case")) {
       // No (usable) summary: still list the case with its parameters.
       try {
-        doc["case"] = io::case_to_json(io::load_case((d / "case.toml").string()));
+        doc["case"] = io::case_to_json(io::load_case((d / kCaseFile).string()));
       } catch (const std::exception& e) {
-        if (fs::exists(d / "case.toml"))
-          rep.problems.push_back(fmt::format("{}: {}", (d / "case.toml").string(), e.what()));
+        if (fs::exists(d / kCaseFile))
+          rep.problems.push_back(fmt::format("{}: {}", (d / kCaseFile).string(), e.what()));
       }
     }
     std::vector<std::pair<std::string, nlohmann::json>> flat;

@@ -38,28 +38,42 @@ std::string now_text() {
   return buf;
 }
 
-// Holds DIR/.sweep.lock for the life of one sweep so that two sweeps never
-// run the same cases at once. O_CLOEXEC: the children must not inherit it,
-// or an orphaned run would keep the directory locked.
-class DirLock {
- public:
-  explicit DirLock(const fs::path& dir) {
-    const auto p = (dir / ".sweep.lock").string();
-    fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
-                                   dir.string(), p));
-    }
+// Starts `runner run DIR/case.toml --out DIR [--resume]`, its output
+// appended to DIR/log.txt under a header line.
+pid_t start_case(const fs::path& runner, const fs::path& dir, bool resume, int threads) {
+  std::vector<std::string> argv{runner.string(), "run", (dir / kCaseFile).string(), "--out",
+                                dir.string()};
+  if (resume) argv.push_back("--resume");
+  {
+    std::ofstream log(dir / kLogFile, std::ios::app);
+    log << fmt::format("=== granlift sweep {}: {}\n", now_text(), fmt::join(argv, " "));
   }
-  ~DirLock() { ::close(fd_); }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
+  ProcessSpec p;
+  p.argv = std::move(argv);
+  p.log = dir / kLogFile;
+  p.stdin_from_null = true;
+  p.env = {{"OMP_NUM_THREADS", std::to_string(threads)}};
+  // A killed sweep takes its runs with it (they keep their checkpoints).
+  p.die_with_parent = true;
+  return start_process(p);
+}
 
- private:
-  int fd_ = -1;
-};
+}  // namespace
+
+// O_CLOEXEC: the runs must not inherit the lock, or an orphaned run would
+// keep the directory locked.
+DirLock::DirLock(const fs::path& dir) {
+  const auto p = (dir / ".sweep.lock").string();
+  fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
+                                 dir.string(), p));
+  }
+}
+
+DirLock::~DirLock() { ::close(fd_); }
 
 std::string case_file_text(const Study& study, const StudyCase& sc, int threads) {
   io::CaseSpec spec = sc.spec;
@@ -71,7 +85,7 @@ std::string case_file_text(const Study& study, const StudyCase& sc, int threads)
   return head + io::case_to_toml(spec);
 }
 
-nlohmann::json study_json(const Study& study) {
+void write_study_json(const Study& study, const fs::path& out) {
   nlohmann::json j;
   j["source"] = study.source.string();
   j["title"] = study.title;
@@ -82,30 +96,8 @@ nlohmann::json study_json(const Study& study) {
                           {"case_file", c.case_file.string()},
                           {"overrides", c.overrides},
                           {"varied", c.varied}});
-  return j;
+  io::write_file_atomically((out / "study.json").string(), j.dump(2) + "\n");
 }
-
-// Starts `runner run DIR/case.toml --out DIR [--resume]`, its output
-// appended to DIR/log.txt under a header line.
-pid_t start_case(const fs::path& runner, const fs::path& dir, bool resume, int threads) {
-  std::vector<std::string> argv{runner.string(), "run", (dir / "case.toml").string(), "--out",
-                                dir.string()};
-  if (resume) argv.push_back("--resume");
-  {
-    std::ofstream log(dir / "log.txt", std::ios::app);
-    log << fmt::format("=== granlift sweep {}: {}\n", now_text(), fmt::join(argv, " "));
-  }
-  ProcessSpec p;
-  p.argv = std::move(argv);
-  p.log = dir / "log.txt";
-  p.stdin_from_null = true;
-  p.env = {{"OMP_NUM_THREADS", std::to_string(threads)}};
-  // A killed sweep takes its runs with it (they keep their checkpoints).
-  p.die_with_parent = true;
-  return start_process(p);
-}
-
-}  // namespace
 
 fs::path default_runner() {
   if (const char* r = std::getenv("GRANLIFT_RUNNER"); r && *r) return fs::path(r);
@@ -128,9 +120,9 @@ int threads_for(const io::CaseSpec& c, int total_cores, int jobs) {
 
 std::string case_status(const fs::path& dir) {
   std::error_code ec;
-  if (fs::exists(dir / "summary.json", ec)) return "done";
-  if (fs::exists(dir / "failed.txt", ec)) return "failed";
-  if (fs::exists(dir / "checkpoint.bin", ec)) return "incomplete";
+  if (fs::exists(dir / kSummaryFile, ec)) return "done";
+  if (fs::exists(dir / kFailedFile, ec)) return "failed";
+  if (fs::exists(dir / kCheckpointFile, ec)) return "incomplete";
   return "pending";
 }
 
@@ -146,7 +138,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   if (::access(runner.c_str(), X_OK) != 0)
     throw StudyError(fmt::format("the runner '{}' is not an executable file{}", runner.string(),
                                  std::getenv("GRANLIFT_RUNNER") ? " (from GRANLIFT_RUNNER)" : ""));
-  io::write_file_atomically((opt.out / "study.json").string(), study_json(study).dump(2) + "\n");
+  write_study_json(study, opt.out);
 
   SweepReport rep;
   rep.total = static_cast<int>(study.cases.size());
@@ -160,14 +152,14 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   for (const auto& sc : study.cases) {
     const fs::path dir = fs::absolute(opt.out / "cases" / sc.name);
     fs::create_directories(dir, ec);
-    if (fs::exists(dir / "summary.json")) {
+    if (fs::exists(dir / kSummaryFile)) {
       ++rep.skipped;
       continue;
     }
-    io::write_file_atomically((dir / "case.toml").string(),
+    io::write_file_atomically((dir / kCaseFile).string(),
                               case_file_text(study, sc, threads_for(sc.spec, cores, opt.jobs)));
     const double cost = estimate_cost(sc.spec).particle_steps;
-    queue.push_back({&sc, fs::exists(dir / "checkpoint.bin"), cost});
+    queue.push_back({&sc, fs::exists(dir / kCheckpointFile), cost});
     remaining_cost += cost;
   }
   const auto n_resume = std::count_if(queue.begin(), queue.end(), [](const Job& j) { return j.resume; });
@@ -196,9 +188,9 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   // Records a failed case: failed.txt in its directory, the report, a line.
   auto fail = [&](const StudyCase& sc, const std::string& why) {
     const fs::path dir = fs::absolute(opt.out / "cases" / sc.name);
-    const std::string line = fmt::format("{}: {} (log: {})", sc.name, why, (dir / "log.txt").string());
+    const std::string line = fmt::format("{}: {} (log: {})", sc.name, why, (dir / kLogFile).string());
     rep.failed.push_back(line);
-    io::write_file_atomically((dir / "failed.txt").string(), fmt::format("{}\n{}\n", now_text(), line));
+    io::write_file_atomically((dir / kFailedFile).string(), fmt::format("{}\n{}\n", now_text(), line));
     progress << "[sweep] FAILED " << line << "\n";
   };
   auto report_end = [&](const Job& job, double secs) {
@@ -215,7 +207,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       Job job = queue.front();
       queue.pop_front();
       const fs::path dir = fs::absolute(opt.out / "cases" / job.sc->name);
-      fs::remove(dir / "failed.txt", ec);
+      fs::remove(dir / kFailedFile, ec);
       const int threads = threads_for(job.sc->spec, cores, opt.jobs);
       ++rep.started;
       if (job.resume) ++rep.resumed;
@@ -244,7 +236,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
       const fs::path dir = fs::absolute(opt.out / "cases" / done.job.sc->name);
       const double secs = std::chrono::duration<double>(Clock::now() - done.start).count();
-      const bool wrote_summary = fs::exists(dir / "summary.json");
+      const bool wrote_summary = fs::exists(dir / kSummaryFile);
       if (exit->succeeded() && wrote_summary) {
         done_cost += done.job.cost;
         ++rep.succeeded;

@@ -13,6 +13,34 @@
 
 namespace granlift::study {
 
+// The files of a case directory DIR/cases/<name>/ that decide its status
+// (case_status) and that the sweep and the cluster scripts (study/prepare.hpp)
+// write.
+inline constexpr const char* kCaseFile = "case.toml";            // the resolved case
+inline constexpr const char* kLogFile = "log.txt";              // the runs' output, appended
+inline constexpr const char* kSummaryFile = "summary.json";     // written last: finished
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";  // resumable
+inline constexpr const char* kFailedFile = "failed.txt";        // the last run failed
+
+// Holds DIR/.sweep.lock while one sweep (or --prepare) uses DIR, so that two
+// never write the same cases at once. Throws StudyError when another holds it.
+class DirLock {
+ public:
+  explicit DirLock(const std::filesystem::path& dir);
+  ~DirLock();
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// DIR/cases/<name>/case.toml: the resolved case with run.threads = `threads`,
+// headed by comments naming the study, groups, base case and overrides.
+std::string case_file_text(const Study& study, const StudyCase& sc, int threads);
+// DIR/study.json: every case's name, groups, case file and overrides.
+void write_study_json(const Study& study, const std::filesystem::path& out);
+
 struct SweepOptions {
   std::filesystem::path out;        // DIR
   int jobs = 1;                     // cases at once

@@ -273,3 +273,75 @@ TEST(SweepCli, KillTheSweepThenRestartIt) {
   EXPECT_EQ(mode.size(), 4u);
   EXPECT_EQ(read_lines(out / "results.csv").size(), 5u);
 }
+
+TEST(SweepCli, PrepareArgumentsAreCheckedAndNamed) {
+  const auto dir = sweep_dir("prepargs");
+  const auto study = study_file(dir, 2);
+  const std::string s = q(study);
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {" --prepare " + q(dir / "p") + " --out " + q(dir / "o"), "--out"},
+           {" --prepare " + q(dir / "p") + " --jobs 2", "--jobs"},
+           {" --prepare " + q(dir / "p") + " --dry-run", "--dry-run"},
+           {" --prepare " + q(dir / "p") + " --gather-only", "--gather-only"},
+           {" --out " + q(dir / "o") + " --ranks 2", "--ranks"},
+           {" --out " + q(dir / "o") + " --threads 2", "--threads"},
+           {" --prepare " + q(dir / "p") + " --ranks 0", "--ranks"},
+           {" --prepare " + q(dir / "p") + " --threads x", "--threads"}}) {
+    const auto r = sweep(s + args);
+    EXPECT_EQ(r.rc, 2) << args << ": " << r.out;
+    EXPECT_HAS(r.out, flag);
+  }
+  EXPECT_FALSE(fs::exists(dir / "p"));
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  // A path that #SBATCH lines cannot hold: exit 1, naming it.
+  const auto r = sweep(s + " --prepare " + q(dir / "a b"));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_HAS(r.out, "--prepare " + (dir / "a b").string());
+}
+
+TEST(SweepCli, PreparedCommandListRunsTheRealBinaryAndGatherFindsTheResults) {
+  // The GNU parallel path without GNU parallel: each line of commands.txt
+  // run as a shell command, as parallel runs it; the case script calls this
+  // binary's own `granlift run` on tiny cases.
+  const auto dir = sweep_dir("prepself");
+  std::ofstream(dir / "tiny.toml") << R"(
+[base]
+intruder.size_ratio = 1
+controller.gain = 0
+domain.length = 4
+domain.width = 4
+domain.height = 6
+run.pressure_time = 0.001
+run.settle_time = 0.001
+run.measure_time = 0.002
+run.sample_interval = 0.001
+output.checkpoint_interval = 0
+[[axis]]
+key = "flow.slip_velocity_scaled"
+values = [0, 1]
+)";
+  const auto p = dir / "p";
+  auto r = sweep(q(dir / "tiny.toml") + " --prepare " + q(p) + " --threads 1");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "prepared 2 cases in " + p.string() + ": 0 finished already, 0 to resume, 2 to start");
+  EXPECT_HAS(r.out, "sbatch " + p.string() + "/sweep.sbatch");
+  EXPECT_HAS(r.out, "parallel --jobs N < " + p.string() + "/commands.txt");
+  const auto script = ::granlift::test_support::slurp(p / "run_case.sh");
+  EXPECT_HAS(script, "granlift=${GRANLIFT_RUNNER:-'" + fs::canonical(GRANLIFT_BINARY).string() + "'}");
+  const auto cmds = read_lines(p / "commands.txt");
+  ASSERT_EQ(cmds.size(), 2u);
+  for (const auto& c : cmds) {
+    const auto run = sh("timeout 300 env -u GRANLIFT_RUNNER sh -c " + q(c));
+    EXPECT_EQ(run.rc, 0) << c << ": " << run.out;
+    EXPECT_HAS(run.out, ": done");
+  }
+  r = sweep(q(dir / "tiny.toml") + " --out " + q(p) + " --gather-only");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "results.csv: 2 rows, 2 with results");
+  // Prepared again: both finished, and their tasks would skip them.
+  r = sweep(q(dir / "tiny.toml") + " --prepare " + q(p));
+  EXPECT_HAS(r.out, "2 finished already, 0 to resume, 0 to start");
+  const auto again = sh("env -u GRANLIFT_RUNNER sh -c " + q(cmds[0]));
+  EXPECT_EQ(again.rc, 0);
+  EXPECT_HAS(again.out, "finished already");
+}
