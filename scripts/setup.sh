@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev zlib1g-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
       python3-matplotlib)
+# The one-node Slurm test (GRANLIFT_SLURM_TEST=1, docs/cluster.md) needs Slurm and munge.
+if [ "${GRANLIFT_SLURM_TEST:-0}" = 1 ]; then pkgs+=(slurm-wlm munge); fi
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

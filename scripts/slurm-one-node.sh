@@ -19,19 +19,27 @@ set -euo pipefail
 
 die() { echo "slurm-one-node.sh: $*" >&2; exit 1; }
 
+# Something accepts connections on 127.0.0.1:PORT.
+listening() { (: </dev/tcp/127.0.0.1/"$1") 2>/dev/null; }
+
 # A TCP port in [lo, lo + 2000) with it and the next one free.
 free_port_pair() {
-  local used p
-  used=$(ss -Htan 2>/dev/null | awk '{print $4}' | sed 's/.*://' | sort -u)
+  local p
   for _ in $(seq 200); do
     p=$(( $1 + RANDOM % 2000 ))
-    if ! grep -qx -e "$p" -e "$((p + 1))" <<<"$used"; then echo "$p"; return; fi
+    if ! listening "$p" && ! listening $((p + 1)); then echo "$p"; return; fi
   done
   die "no free TCP port pair found from $1"
 }
 
-# Running, and not a zombie waiting for an init that reaps late.
-alive() { local s; s=$(ps -o stat= -p "$1" 2>/dev/null) && [ "${s:0:1}" != Z ]; }
+# Running, and not a zombie waiting for an init that reaps late
+# (/proc/PID/stat: "pid (name) state ...").
+alive() {
+  local st
+  st=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
+  st=${st##*) }
+  [ "${st:0:1}" != Z ]
+}
 
 stop_pidfile() {  # stop_pidfile FILE NAME: SIGTERM, up to 10 s, then SIGKILL
   local f=$1 pid
@@ -60,7 +68,7 @@ stop() {
 start() {
   local dir=$1 owner=${2:-}
   [ "$(id -u)" -eq 0 ] || die "needs root (slurmd runs the jobs; SlurmUser=root)"
-  for b in munged slurmctld slurmd sbatch sinfo ss runuser; do
+  for b in munged slurmctld slurmd sbatch sinfo runuser; do
     command -v "$b" >/dev/null || die "'$b' not found: apt-get install slurm-wlm munge"
   done
   mkdir -p "$dir"
@@ -69,7 +77,10 @@ start() {
   chmod 755 "$dir"
   local host cpus mem port
   host=$(hostname -s)
-  getent hosts "$host" >/dev/null || die "the host name '$host' does not resolve: add '127.0.0.1 $host' to /etc/hosts"
+  if ! getent hosts "$host" >/dev/null; then  # slurmctld and slurmd look the node up by name
+    echo "slurm-one-node.sh: the host name '$host' does not resolve: adding '127.0.0.1 $host' to /etc/hosts" >&2
+    echo "127.0.0.1 $host" >> /etc/hosts
+  fi
   cpus=$(nproc)
   mem=$(awk '/MemTotal/ {print int($2 / 1024 * 0.9)}' /proc/meminfo)
   port=$(free_port_pair 27000)
@@ -80,10 +91,12 @@ start() {
   chown -R munge:munge "$dir/munge"
   chmod 711 "$dir/munge"  # munged wants its socket folder searchable by all
   chmod 400 "$dir/munge/munge.key"
+  # The daemons' own output goes to files: an inherited pipe would keep
+  # whoever reads this script's output (ctest) waiting until they end.
   runuser -u munge -- munged --socket="$dir/munge/munge.socket" --key-file="$dir/munge/munge.key" \
     --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
-    --seed-file="$dir/munge/munged.seed" \
-    || die "munged did not start (see $dir/munge/munged.log)"
+    --seed-file="$dir/munge/munged.seed" </dev/null >"$dir/munged.out" 2>&1 \
+    || die "munged did not start: $(cat "$dir/munged.out")"
   munge -n --socket="$dir/munge/munge.socket" | unmunge --socket="$dir/munge/munge.socket" >/dev/null \
     || die "munge does not work (see $dir/munge/munged.log)"
 
@@ -116,8 +129,10 @@ NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=main Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
   export SLURM_CONF=$dir/slurm.conf
-  slurmctld -f "$SLURM_CONF" || { stop "$dir"; die "slurmctld did not start (see $dir/slurmctld.log)"; }
-  slurmd -f "$SLURM_CONF" || { stop "$dir"; die "slurmd did not start (see $dir/slurmd.log)"; }
+  slurmctld -f "$SLURM_CONF" </dev/null >"$dir/slurmctld.out" 2>&1 \
+    || { stop "$dir"; die "slurmctld did not start: $(cat "$dir/slurmctld.out") (see $dir/slurmctld.log)"; }
+  slurmd -f "$SLURM_CONF" </dev/null >"$dir/slurmd.out" 2>&1 \
+    || { stop "$dir"; die "slurmd did not start: $(cat "$dir/slurmd.out") (see $dir/slurmd.log)"; }
   if [ -n "$owner" ]; then
     # Detached, so that it outlives a killed owner.
     setsid bash "$(cd "$(dirname "$0")" && pwd)/$(basename "$0")" watch "$owner" "$dir" \

@@ -36,7 +36,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 t0=$SECONDS
 say() { printf '[%3d s] %s\n' $((SECONDS - t0)) "$*"; }
 
-eval "$(bash "$node" start "$work/slurm" $$)"
+conf=$(bash "$node" start "$work/slurm" $$) || fail "the one-node Slurm did not start"
+eval "$conf"
 say "one-node Slurm up: $(sinfo -h -o '%P %D node %c CPUs %T')"
 
 # Four R = 1 cells of about 310 particles (4 x 4 x 16 d_i), 32,000 steps
