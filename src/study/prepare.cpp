@@ -171,13 +171,8 @@ PrepareReport prepare_study(const Study& study, const PrepareOptions& opt) {
     }
     if (fs::exists(cd / kCheckpointFile)) {
       ++rep.to_resume;
-      int had = opt.threads;  // an unreadable case.toml is rewritten
-      try {
-        if (fs::exists(cd / kCaseFile)) had = io::load_case((cd / kCaseFile).string()).run.threads;
-      } catch (const io::CaseError&) {
-      }
-      if (had != opt.threads) {
-        rep.kept_threads.push_back(fmt::format("{} ({} threads)", sc.name, had));
+      if (const auto kept = checkpointed_threads(cd)) {
+        if (*kept != opt.threads) rep.kept_threads.push_back(fmt::format("{} ({} threads)", sc.name, *kept));
         continue;
       }
     } else {

@@ -29,9 +29,8 @@ struct PrepareReport {
   int finished = 0;   // have summary.json: their tasks skip them
   int to_resume = 0;  // have checkpoint.bin: their tasks continue them
   int to_start = 0;
-  // Checkpointed cases whose case.toml was left as it was because its
-  // run.threads differs from --threads (a checkpoint resumes only the case it
-  // was written with): "name (N threads)".
+  // A checkpointed case keeps its case.toml (checkpointed_threads): those
+  // whose run.threads differs from --threads, "name (N threads)".
   std::vector<std::string> kept_threads;
 };
 

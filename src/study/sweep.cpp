@@ -118,6 +118,16 @@ int threads_for(const io::CaseSpec& c, int total_cores, int jobs) {
   return std::max(1, total_cores / std::max(1, jobs));
 }
 
+std::optional<int> checkpointed_threads(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir / kCheckpointFile, ec) || !fs::exists(dir / kCaseFile, ec)) return std::nullopt;
+  try {
+    return io::load_case((dir / kCaseFile).string()).run.threads;
+  } catch (const io::CaseError&) {
+    return std::nullopt;  // rewritten; the resume then says what differs
+  }
+}
+
 std::string case_status(const fs::path& dir) {
   std::error_code ec;
   if (fs::exists(dir / kSummaryFile, ec)) return "done";
@@ -146,6 +156,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
     const StudyCase* sc;
     bool resume;
     double cost;  // estimated particle-steps
+    int threads;
   };
   std::deque<Job> queue;
   double remaining_cost = 0;
@@ -156,10 +167,14 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       ++rep.skipped;
       continue;
     }
-    io::write_file_atomically((dir / kCaseFile).string(),
-                              case_file_text(study, sc, threads_for(sc.spec, cores, opt.jobs)));
+    const bool resume = fs::exists(dir / kCheckpointFile);
+    int threads = threads_for(sc.spec, cores, opt.jobs);
+    if (const auto kept = resume ? checkpointed_threads(dir) : std::nullopt)
+      threads = *kept > 0 ? *kept : threads;
+    else
+      io::write_file_atomically((dir / kCaseFile).string(), case_file_text(study, sc, threads));
     const double cost = estimate_cost(sc.spec).particle_steps;
-    queue.push_back({&sc, fs::exists(dir / kCheckpointFile), cost});
+    queue.push_back({&sc, resume, cost, threads});
     remaining_cost += cost;
   }
   const auto n_resume = std::count_if(queue.begin(), queue.end(), [](const Job& j) { return j.resume; });
@@ -208,7 +223,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       queue.pop_front();
       const fs::path dir = fs::absolute(opt.out / "cases" / job.sc->name);
       fs::remove(dir / kFailedFile, ec);
-      const int threads = threads_for(job.sc->spec, cores, opt.jobs);
+      const int threads = job.threads;
       ++rep.started;
       if (job.resume) ++rep.resumed;
       pid_t pid = -1;

@@ -5,6 +5,7 @@
 // summary.json, failed.txt).
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,13 @@ int available_cores();
 // max(1, total_cores / jobs).
 int threads_for(const io::CaseSpec& c, int total_cores, int jobs);
 
-// Writes DIR/cases/X/case.toml for every case (and DIR/study.json), then
+// A checkpoint resumes only the case it was written with, run.threads
+// included: the run.threads of the case.toml beside DIR's checkpoint.bin,
+// which is kept rather than rewritten; nothing when DIR has no checkpoint or
+// no readable case.toml.
+std::optional<int> checkpointed_threads(const std::filesystem::path& case_dir);
+
+// Writes DIR/cases/X/case.toml for every case (but a checkpointed one's) (and DIR/study.json), then
 // runs what is not finished. Progress lines go to `progress`. Throws
 // StudyError if DIR cannot be used (e.g. another sweep holds its lock).
 SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream& progress);

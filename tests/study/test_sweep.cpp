@@ -3,6 +3,7 @@
 // thread counts, a real kill-and-restart, and gathering results.csv.
 #include <gtest/gtest.h>
 
+#include "../common/cli_support.hpp"
 #include "../common/csv.hpp"
 
 #include <signal.h>
@@ -385,4 +386,28 @@ TEST(DryRun, ListsCasesCostsAndTotal) {
   EXPECT_HAS(out2.str(), "done");
   EXPECT_HAS(out2.str(), "pending");
   EXPECT_HAS(out2.str(), "left to run in " + dir.string() + ": 1 cases, " + st::format_duration(e.seconds));
+}
+
+TEST(Sweep, ACheckpointedCaseKeepsItsCaseFileAndThreads) {
+  // A checkpoint resumes only the case it was written with, run.threads
+  // included: another --jobs (or machine) must not rewrite its case.toml.
+  const auto dir = fresh_dir("keepthreads");
+  const auto runner = write_runner(dir, kWriteSummary);
+  const auto s = study_of(2);
+  std::ostringstream progress;
+  auto o = options(dir / "out", runner, 1);
+  o.total_cores = 3;  // 3 threads per run
+  const auto c0 = dir / "out" / "cases" / s.cases[0].name;
+  fs::create_directories(c0);
+  std::ofstream(c0 / "case.toml") << st::case_file_text(s, s.cases[0], 5);
+  std::ofstream(c0 / "checkpoint.bin") << "x";
+  const std::string before = granlift::test_support::slurp(c0 / "case.toml");
+  st::run_sweep(s, o, progress);
+  EXPECT_EQ(granlift::test_support::slurp(c0 / "case.toml"), before);
+  const auto calls = lines(dir / "out" / "calls.txt");
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(calls[0], s.cases[0].name + " resume 5");
+  EXPECT_EQ(calls[1], s.cases[1].name + " fresh 3");
+  EXPECT_EQ(st::checkpointed_threads(c0), 5);
+  EXPECT_FALSE(st::checkpointed_threads(dir / "out" / "cases" / s.cases[1].name));
 }
