@@ -4,7 +4,7 @@
 #   bash tests/study/slurm_study_test.sh GRANLIFT submit
 #       4 tiny cases: sbatch --wait, gather, results.csv holds 4 finished rows
 #   bash tests/study/slurm_study_test.sh GRANLIFT resubmit
-#       scancel the array once a case has finished and another has a
+#       scancel the array once two cases have finished and another has a
 #       checkpoint, submit it again: the finished cases are skipped (their
 #       summaries untouched), the cut ones resume and equal an uninterrupted
 #       run, all 4 finish
@@ -125,10 +125,13 @@ submit)
   check_results  # none resumed
   ;;
 resubmit)
-  job=$(sbatch --parsable "$out/sweep.sbatch") || fail "sbatch failed"
-  say "submitted array $job; waiting until a case has finished and another has a checkpoint"
+  # Two tasks at a time whatever the node's CPUs: the cancel comes when the
+  # first two cases have finished and one of the next two has its first
+  # checkpoint, far from its end.
+  job=$(sbatch --parsable --array=0-3%2 "$out/sweep.sbatch") || fail "sbatch failed"
+  say "submitted array $job (--array=0-3%2); waiting until two cases have finished and another has a checkpoint"
   for _ in $(seq 1200); do
-    [ "$(done_count)" -ge 1 ] && [ "$(cut_count)" -ge 1 ] && break
+    [ "$(done_count)" -ge 2 ] && [ "$(cut_count)" -ge 1 ] && break
     sleep 0.1
   done
   scancel "$job"
