@@ -70,10 +70,11 @@ if [ -e "$dir/{summary}" ]; then
   echo "$name: finished already ($dir/{summary}), skipped"
   exit 0
 fi
-# One run of a case at a time, even when the array is submitted twice.
-exec 9>>"$dir/.run.lock"
+# One run of a case at a time, even when the array is submitted twice or a
+# local granlift sweep runs in this directory (it takes the same lock).
+exec 9>>"$dir/{lock}"
 if ! flock -n 9; then
-  echo "$name: another task is running it (it holds $dir/.run.lock)" >&2
+  echo "$name: another run holds $dir/{lock}" >&2
   exit 1
 fi
 granlift=${{GRANLIFT_RUNNER:-{runner}}}
@@ -103,7 +104,7 @@ echo "$name: done"
       fmt::arg("ranks", ranks), fmt::arg("threads", threads), fmt::arg("launch", launch),
       fmt::arg("runner", sh_quote(runner.string())), fmt::arg("case", kCaseFile),
       fmt::arg("summary", kSummaryFile), fmt::arg("checkpoint", kCheckpointFile),
-      fmt::arg("log", kLogFile), fmt::arg("failed", kFailedFile));
+      fmt::arg("log", kLogFile), fmt::arg("failed", kFailedFile), fmt::arg("lock", kRunLockFile));
 }
 
 std::string sbatch_script(const Study& study, const fs::path& dir, int ranks, int threads) {

@@ -58,6 +58,21 @@ pid_t start_case(const fs::path& runner, const fs::path& dir, bool resume, int t
   return start_process(p);
 }
 
+// flock()s DIR/.run.lock, the lock the cluster's case script (prepare.cpp)
+// takes too, so that a sweep and a Slurm task never run one case at once.
+// The descriptor to close when the run ends, -1 when another holds it.
+// O_CLOEXEC: only the sweep holds it, and dies with its runs.
+int lock_case(const fs::path& dir) {
+  const auto p = (dir / kRunLockFile).string();
+  const int fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw ProcessError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 }  // namespace
 
 // O_CLOEXEC: the runs must not inherit the lock, or an orphaned run would
@@ -188,6 +203,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
     Job job;
     pid_t pid;
     Clock::time_point start;
+    int lock_fd;  // DIR/cases/<name>/.run.lock, held while it runs
   };
   std::vector<Running> running;
   const auto t0 = Clock::now();
@@ -222,14 +238,26 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       Job job = queue.front();
       queue.pop_front();
       const fs::path dir = fs::absolute(opt.out / "cases" / job.sc->name);
-      fs::remove(dir / kFailedFile, ec);
       const int threads = job.threads;
-      ++rep.started;
-      if (job.resume) ++rep.resumed;
       pid_t pid = -1;
+      int lock_fd = -1;
       try {
+        lock_fd = lock_case(dir);
+        if (lock_fd < 0) {
+          // Running elsewhere (a Slurm task): not failed, so no failed.txt.
+          const std::string line = fmt::format("{}: another run holds {}", job.sc->name,
+                                               (dir / kRunLockFile).string());
+          rep.failed.push_back(line);
+          progress << "[sweep] BUSY " << line << "\n";
+          report_end(job, 0.0);
+          continue;
+        }
+        ++rep.started;
+        if (job.resume) ++rep.resumed;
+        fs::remove(dir / kFailedFile, ec);
         pid = start_case(runner, dir, job.resume, threads);
       } catch (const ProcessError& e) {
+        if (lock_fd >= 0) ::close(lock_fd);
         fail(*job.sc, e.what());
         report_end(job, 0.0);
         continue;
@@ -237,7 +265,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       progress << fmt::format("[sweep] {} {} ({} threads)\n", job.resume ? "resume" : "start",
                               job.sc->name, threads)
                << std::flush;
-      running.push_back({job, pid, Clock::now()});
+      running.push_back({job, pid, Clock::now(), lock_fd});
     }
     bool any = false;
     for (std::size_t i = 0; i < running.size();) {
@@ -249,6 +277,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       any = true;
       const Running done = running[i];
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      ::close(done.lock_fd);
       const fs::path dir = fs::absolute(opt.out / "cases" / done.job.sc->name);
       const double secs = std::chrono::duration<double>(Clock::now() - done.start).count();
       const bool wrote_summary = fs::exists(dir / kSummaryFile);

@@ -22,6 +22,7 @@ inline constexpr const char* kLogFile = "log.txt";              // the runs' out
 inline constexpr const char* kSummaryFile = "summary.json";     // written last: finished
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";  // resumable
 inline constexpr const char* kFailedFile = "failed.txt";        // the last run failed
+inline constexpr const char* kRunLockFile = ".run.lock";        // flock'ed while a run of it is on
 
 // Holds DIR/.sweep.lock while one sweep (or --prepare) uses DIR, so that two
 // never write the same cases at once. Throws StudyError when another holds it.

@@ -6,6 +6,8 @@
 // tests/study/slurm_study_test.sh runs the same on a real Slurm.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -204,6 +206,28 @@ TEST(Prepare, AFailedRunLeavesFailedTxtAndTheExitStatus) {
   r = sh("bash " + q(out / "run_case.sh") + " " + q(s.cases[1].name));
   EXPECT_EQ(r.rc, 1);
   EXPECT_HAS(slurp(out / "cases" / s.cases[1].name / "failed.txt"), "exit 0 but wrote no summary.json");
+}
+
+TEST(Prepare, ACaseRunsOnceAtATime) {
+  // A second task of the same case, or a local sweep running it, holds its
+  // .run.lock: the case script leaves it alone and says so.
+  const auto dir = fresh_dir("lock");
+  const auto s = study_of(1);
+  const auto out = dir / "out";
+  st::prepare_study(s, options(out, write_runner(dir, kWriteSummary)));
+  const auto c0 = out / "cases" / s.cases[0].name;
+  const int fd = ::open((c0 / st::kRunLockFile).c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  auto r = sh("bash " + q(out / "run_case.sh") + " " + q(s.cases[0].name));
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_HAS(r.out, "another run holds " + (c0 / ".run.lock").string());
+  EXPECT_FALSE(fs::exists(out / "calls.txt"));
+  EXPECT_FALSE(fs::exists(c0 / "failed.txt"));
+  ::close(fd);
+  r = sh("bash " + q(out / "run_case.sh") + " " + q(s.cases[0].name));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(lines(out / "calls.txt").size(), 1u);
 }
 
 TEST(Prepare, TheArrayScriptRunsLineIPlusOneOfTheCaseList) {

@@ -6,7 +6,9 @@
 #include "../common/cli_support.hpp"
 #include "../common/csv.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -410,4 +412,33 @@ TEST(Sweep, ACheckpointedCaseKeepsItsCaseFileAndThreads) {
   EXPECT_EQ(calls[1], s.cases[1].name + " fresh 3");
   EXPECT_EQ(st::checkpointed_threads(c0), 5);
   EXPECT_FALSE(st::checkpointed_threads(dir / "out" / "cases" / s.cases[1].name));
+}
+
+TEST(Sweep, ACaseRunningElsewhereIsLeftAloneAndReported) {
+  // A Slurm task of the same DIR (study/prepare.hpp) holds the case's
+  // .run.lock while it runs: the sweep must not start a second run of it.
+  const auto dir = fresh_dir("busy");
+  const auto runner = write_runner(dir, kWriteSummary);
+  const auto s = study_of(2);
+  const auto c0 = dir / "out" / "cases" / s.cases[0].name;
+  fs::create_directories(c0);
+  const int fd = ::open((c0 / st::kRunLockFile).c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  std::ostringstream progress;
+  const auto rep = st::run_sweep(s, options(dir / "out", runner, 1), progress);
+  ::close(fd);
+  ASSERT_EQ(rep.failed.size(), 1u);
+  EXPECT_HAS(rep.failed[0], s.cases[0].name + ": another run holds ");
+  EXPECT_HAS(progress.str(), "[sweep] BUSY ");
+  EXPECT_EQ(rep.started, 1);
+  EXPECT_EQ(rep.succeeded, 1);
+  EXPECT_FALSE(fs::exists(c0 / "failed.txt"));  // it is not failed: it runs elsewhere
+  const auto calls = lines(dir / "out" / "calls.txt");
+  ASSERT_EQ(calls.size(), 1u);
+  EXPECT_EQ(calls[0].rfind(s.cases[1].name + " fresh", 0), 0u);
+  // Released: the next sweep runs it.
+  const auto again = st::run_sweep(s, options(dir / "out", runner, 1), progress);
+  EXPECT_TRUE(again.failed.empty());
+  EXPECT_EQ(lines(dir / "out" / "calls.txt").size(), 2u);
 }
