@@ -56,7 +56,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
       "Run a study: every case of STUDY.toml as a separate `granlift run` in DIR/cases/<name>/, "
       "then gather DIR/results.csv and DIR/fits.csv");
   cmd->add_option("study", a->study, "study file (TOML; see docs/studies.md)")->required();
-  auto* out = cmd->add_option("--out", a->out, "output directory DIR (required unless --dry-run)");
+  auto* out = cmd->add_option("--out", a->out,
+                              "output directory DIR (required unless --dry-run or --prepare)");
   auto* jobs = cmd->add_option("--jobs", a->jobs, "cases run at once (each gets cores/jobs threads)")
       ->check(CLI::Range(1, 4096).description("an integer in [1, 4096]"));
   auto* dry = cmd->add_flag("--dry-run", a->dry_run,
