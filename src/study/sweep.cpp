@@ -38,28 +38,57 @@ std::string now_text() {
   return buf;
 }
 
-// Holds DIR/.sweep.lock for the life of one sweep so that two sweeps never
-// run the same cases at once. O_CLOEXEC: the children must not inherit it,
-// or an orphaned run would keep the directory locked.
-class DirLock {
- public:
-  explicit DirLock(const fs::path& dir) {
-    const auto p = (dir / ".sweep.lock").string();
-    fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
-                                   dir.string(), p));
-    }
+// Starts `runner run DIR/case.toml --out DIR [--resume]`, its output
+// appended to DIR/log.txt under a header line.
+pid_t start_case(const fs::path& runner, const fs::path& dir, bool resume, int threads) {
+  std::vector<std::string> argv{runner.string(), "run", (dir / kCaseFile).string(), "--out",
+                                dir.string()};
+  if (resume) argv.push_back("--resume");
+  {
+    std::ofstream log(dir / kLogFile, std::ios::app);
+    log << fmt::format("=== granlift sweep {}: {}\n", now_text(), fmt::join(argv, " "));
   }
-  ~DirLock() { ::close(fd_); }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
+  ProcessSpec p;
+  p.argv = std::move(argv);
+  p.log = dir / kLogFile;
+  p.stdin_from_null = true;
+  p.env = {{"OMP_NUM_THREADS", std::to_string(threads)}};
+  // A killed sweep takes its runs with it (they keep their checkpoints).
+  p.die_with_parent = true;
+  return start_process(p);
+}
 
- private:
-  int fd_ = -1;
-};
+// flock()s DIR/.run.lock, the lock the cluster's case script (prepare.cpp)
+// takes too, so that a sweep and a Slurm task never run one case at once.
+// The descriptor to close when the run ends, -1 when another holds it.
+// O_CLOEXEC: only the sweep holds it, and dies with its runs.
+int lock_case(const fs::path& dir) {
+  const auto p = (dir / kRunLockFile).string();
+  const int fd = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw ProcessError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
+// O_CLOEXEC: the runs must not inherit the lock, or an orphaned run would
+// keep the directory locked.
+DirLock::DirLock(const fs::path& dir) {
+  const auto p = (dir / ".sweep.lock").string();
+  fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
+                                 dir.string(), p));
+  }
+}
+
+DirLock::~DirLock() { ::close(fd_); }
 
 std::string case_file_text(const Study& study, const StudyCase& sc, int threads) {
   io::CaseSpec spec = sc.spec;
@@ -71,7 +100,7 @@ std::string case_file_text(const Study& study, const StudyCase& sc, int threads)
   return head + io::case_to_toml(spec);
 }
 
-nlohmann::json study_json(const Study& study) {
+void write_study_json(const Study& study, const fs::path& out) {
   nlohmann::json j;
   j["source"] = study.source.string();
   j["title"] = study.title;
@@ -82,30 +111,8 @@ nlohmann::json study_json(const Study& study) {
                           {"case_file", c.case_file.string()},
                           {"overrides", c.overrides},
                           {"varied", c.varied}});
-  return j;
+  io::write_file_atomically((out / "study.json").string(), j.dump(2) + "\n");
 }
-
-// Starts `runner run DIR/case.toml --out DIR [--resume]`, its output
-// appended to DIR/log.txt under a header line.
-pid_t start_case(const fs::path& runner, const fs::path& dir, bool resume, int threads) {
-  std::vector<std::string> argv{runner.string(), "run", (dir / "case.toml").string(), "--out",
-                                dir.string()};
-  if (resume) argv.push_back("--resume");
-  {
-    std::ofstream log(dir / "log.txt", std::ios::app);
-    log << fmt::format("=== granlift sweep {}: {}\n", now_text(), fmt::join(argv, " "));
-  }
-  ProcessSpec p;
-  p.argv = std::move(argv);
-  p.log = dir / "log.txt";
-  p.stdin_from_null = true;
-  p.env = {{"OMP_NUM_THREADS", std::to_string(threads)}};
-  // A killed sweep takes its runs with it (they keep their checkpoints).
-  p.die_with_parent = true;
-  return start_process(p);
-}
-
-}  // namespace
 
 fs::path default_runner() {
   if (const char* r = std::getenv("GRANLIFT_RUNNER"); r && *r) return fs::path(r);
@@ -126,11 +133,21 @@ int threads_for(const io::CaseSpec& c, int total_cores, int jobs) {
   return std::max(1, total_cores / std::max(1, jobs));
 }
 
+std::optional<int> checkpointed_threads(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir / kCheckpointFile, ec) || !fs::exists(dir / kCaseFile, ec)) return std::nullopt;
+  try {
+    return io::load_case((dir / kCaseFile).string()).run.threads;
+  } catch (const io::CaseError&) {
+    return std::nullopt;  // rewritten; the resume then says what differs
+  }
+}
+
 std::string case_status(const fs::path& dir) {
   std::error_code ec;
-  if (fs::exists(dir / "summary.json", ec)) return "done";
-  if (fs::exists(dir / "failed.txt", ec)) return "failed";
-  if (fs::exists(dir / "checkpoint.bin", ec)) return "incomplete";
+  if (fs::exists(dir / kSummaryFile, ec)) return "done";
+  if (fs::exists(dir / kFailedFile, ec)) return "failed";
+  if (fs::exists(dir / kCheckpointFile, ec)) return "incomplete";
   return "pending";
 }
 
@@ -146,7 +163,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   if (::access(runner.c_str(), X_OK) != 0)
     throw StudyError(fmt::format("the runner '{}' is not an executable file{}", runner.string(),
                                  std::getenv("GRANLIFT_RUNNER") ? " (from GRANLIFT_RUNNER)" : ""));
-  io::write_file_atomically((opt.out / "study.json").string(), study_json(study).dump(2) + "\n");
+  write_study_json(study, opt.out);
 
   SweepReport rep;
   rep.total = static_cast<int>(study.cases.size());
@@ -154,20 +171,25 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
     const StudyCase* sc;
     bool resume;
     double cost;  // estimated particle-steps
+    int threads;
   };
   std::deque<Job> queue;
   double remaining_cost = 0;
   for (const auto& sc : study.cases) {
     const fs::path dir = fs::absolute(opt.out / "cases" / sc.name);
     fs::create_directories(dir, ec);
-    if (fs::exists(dir / "summary.json")) {
+    if (fs::exists(dir / kSummaryFile)) {
       ++rep.skipped;
       continue;
     }
-    io::write_file_atomically((dir / "case.toml").string(),
-                              case_file_text(study, sc, threads_for(sc.spec, cores, opt.jobs)));
+    const bool resume = fs::exists(dir / kCheckpointFile);
+    int threads = threads_for(sc.spec, cores, opt.jobs);
+    if (const auto kept = resume ? checkpointed_threads(dir) : std::nullopt)
+      threads = *kept > 0 ? *kept : threads;
+    else
+      io::write_file_atomically((dir / kCaseFile).string(), case_file_text(study, sc, threads));
     const double cost = estimate_cost(sc.spec).particle_steps;
-    queue.push_back({&sc, fs::exists(dir / "checkpoint.bin"), cost});
+    queue.push_back({&sc, resume, cost, threads});
     remaining_cost += cost;
   }
   const auto n_resume = std::count_if(queue.begin(), queue.end(), [](const Job& j) { return j.resume; });
@@ -181,6 +203,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
     Job job;
     pid_t pid;
     Clock::time_point start;
+    int lock_fd;  // DIR/cases/<name>/.run.lock, held while it runs
   };
   std::vector<Running> running;
   const auto t0 = Clock::now();
@@ -196,9 +219,9 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   // Records a failed case: failed.txt in its directory, the report, a line.
   auto fail = [&](const StudyCase& sc, const std::string& why) {
     const fs::path dir = fs::absolute(opt.out / "cases" / sc.name);
-    const std::string line = fmt::format("{}: {} (log: {})", sc.name, why, (dir / "log.txt").string());
+    const std::string line = fmt::format("{}: {} (log: {})", sc.name, why, (dir / kLogFile).string());
     rep.failed.push_back(line);
-    io::write_file_atomically((dir / "failed.txt").string(), fmt::format("{}\n{}\n", now_text(), line));
+    io::write_file_atomically((dir / kFailedFile).string(), fmt::format("{}\n{}\n", now_text(), line));
     progress << "[sweep] FAILED " << line << "\n";
   };
   auto report_end = [&](const Job& job, double secs) {
@@ -215,14 +238,26 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       Job job = queue.front();
       queue.pop_front();
       const fs::path dir = fs::absolute(opt.out / "cases" / job.sc->name);
-      fs::remove(dir / "failed.txt", ec);
-      const int threads = threads_for(job.sc->spec, cores, opt.jobs);
-      ++rep.started;
-      if (job.resume) ++rep.resumed;
+      const int threads = job.threads;
       pid_t pid = -1;
+      int lock_fd = -1;
       try {
+        lock_fd = lock_case(dir);
+        if (lock_fd < 0) {
+          // Running elsewhere (a Slurm task): not failed, so no failed.txt.
+          const std::string line = fmt::format("{}: another run holds {}", job.sc->name,
+                                               (dir / kRunLockFile).string());
+          rep.failed.push_back(line);
+          progress << "[sweep] BUSY " << line << "\n";
+          report_end(job, 0.0);
+          continue;
+        }
+        ++rep.started;
+        if (job.resume) ++rep.resumed;
+        fs::remove(dir / kFailedFile, ec);
         pid = start_case(runner, dir, job.resume, threads);
       } catch (const ProcessError& e) {
+        if (lock_fd >= 0) ::close(lock_fd);
         fail(*job.sc, e.what());
         report_end(job, 0.0);
         continue;
@@ -230,7 +265,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       progress << fmt::format("[sweep] {} {} ({} threads)\n", job.resume ? "resume" : "start",
                               job.sc->name, threads)
                << std::flush;
-      running.push_back({job, pid, Clock::now()});
+      running.push_back({job, pid, Clock::now(), lock_fd});
     }
     bool any = false;
     for (std::size_t i = 0; i < running.size();) {
@@ -242,9 +277,10 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
       any = true;
       const Running done = running[i];
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      ::close(done.lock_fd);
       const fs::path dir = fs::absolute(opt.out / "cases" / done.job.sc->name);
       const double secs = std::chrono::duration<double>(Clock::now() - done.start).count();
-      const bool wrote_summary = fs::exists(dir / "summary.json");
+      const bool wrote_summary = fs::exists(dir / kSummaryFile);
       if (exit->succeeded() && wrote_summary) {
         done_cost += done.job.cost;
         ++rep.succeeded;

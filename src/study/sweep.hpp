@@ -5,6 +5,7 @@
 // summary.json, failed.txt).
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,35 @@
 #include "study/study.hpp"
 
 namespace granlift::study {
+
+// The files of a case directory DIR/cases/<name>/ that decide its status
+// (case_status) and that the sweep and the cluster scripts (study/prepare.hpp)
+// write.
+inline constexpr const char* kCaseFile = "case.toml";            // the resolved case
+inline constexpr const char* kLogFile = "log.txt";              // the runs' output, appended
+inline constexpr const char* kSummaryFile = "summary.json";     // written last: finished
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";  // resumable
+inline constexpr const char* kFailedFile = "failed.txt";        // the last run failed
+inline constexpr const char* kRunLockFile = ".run.lock";        // flock'ed while a run of it is on
+
+// Holds DIR/.sweep.lock while one sweep (or --prepare) uses DIR, so that two
+// never write the same cases at once. Throws StudyError when another holds it.
+class DirLock {
+ public:
+  explicit DirLock(const std::filesystem::path& dir);
+  ~DirLock();
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// DIR/cases/<name>/case.toml: the resolved case with run.threads = `threads`,
+// headed by comments naming the study, groups, base case and overrides.
+std::string case_file_text(const Study& study, const StudyCase& sc, int threads);
+// DIR/study.json: every case's name, groups, case file and overrides.
+void write_study_json(const Study& study, const std::filesystem::path& out);
 
 struct SweepOptions {
   std::filesystem::path out;        // DIR
@@ -41,7 +71,13 @@ int available_cores();
 // max(1, total_cores / jobs).
 int threads_for(const io::CaseSpec& c, int total_cores, int jobs);
 
-// Writes DIR/cases/X/case.toml for every case (and DIR/study.json), then
+// A checkpoint resumes only the case it was written with, run.threads
+// included: the run.threads of the case.toml beside DIR's checkpoint.bin,
+// which is kept rather than rewritten; nothing when DIR has no checkpoint or
+// no readable case.toml.
+std::optional<int> checkpointed_threads(const std::filesystem::path& case_dir);
+
+// Writes DIR/cases/X/case.toml for every case (but a checkpointed one's) (and DIR/study.json), then
 // runs what is not finished. Progress lines go to `progress`. Throws
 // StudyError if DIR cannot be used (e.g. another sweep holds its lock).
 SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream& progress);

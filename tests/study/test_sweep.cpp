@@ -3,9 +3,12 @@
 // thread counts, a real kill-and-restart, and gathering results.csv.
 #include <gtest/gtest.h>
 
+#include "../common/cli_support.hpp"
 #include "../common/csv.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -385,4 +388,57 @@ TEST(DryRun, ListsCasesCostsAndTotal) {
   EXPECT_HAS(out2.str(), "done");
   EXPECT_HAS(out2.str(), "pending");
   EXPECT_HAS(out2.str(), "left to run in " + dir.string() + ": 1 cases, " + st::format_duration(e.seconds));
+}
+
+TEST(Sweep, ACheckpointedCaseKeepsItsCaseFileAndThreads) {
+  // A checkpoint resumes only the case it was written with, run.threads
+  // included: another --jobs (or machine) must not rewrite its case.toml.
+  const auto dir = fresh_dir("keepthreads");
+  const auto runner = write_runner(dir, kWriteSummary);
+  const auto s = study_of(2);
+  std::ostringstream progress;
+  auto o = options(dir / "out", runner, 1);
+  o.total_cores = 3;  // 3 threads per run
+  const auto c0 = dir / "out" / "cases" / s.cases[0].name;
+  fs::create_directories(c0);
+  std::ofstream(c0 / "case.toml") << st::case_file_text(s, s.cases[0], 5);
+  std::ofstream(c0 / "checkpoint.bin") << "x";
+  const std::string before = granlift::test_support::slurp(c0 / "case.toml");
+  st::run_sweep(s, o, progress);
+  EXPECT_EQ(granlift::test_support::slurp(c0 / "case.toml"), before);
+  const auto calls = lines(dir / "out" / "calls.txt");
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(calls[0], s.cases[0].name + " resume 5");
+  EXPECT_EQ(calls[1], s.cases[1].name + " fresh 3");
+  EXPECT_EQ(st::checkpointed_threads(c0), 5);
+  EXPECT_FALSE(st::checkpointed_threads(dir / "out" / "cases" / s.cases[1].name));
+}
+
+TEST(Sweep, ACaseRunningElsewhereIsLeftAloneAndReported) {
+  // A Slurm task of the same DIR (study/prepare.hpp) holds the case's
+  // .run.lock while it runs: the sweep must not start a second run of it.
+  const auto dir = fresh_dir("busy");
+  const auto runner = write_runner(dir, kWriteSummary);
+  const auto s = study_of(2);
+  const auto c0 = dir / "out" / "cases" / s.cases[0].name;
+  fs::create_directories(c0);
+  const int fd = ::open((c0 / st::kRunLockFile).c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  std::ostringstream progress;
+  const auto rep = st::run_sweep(s, options(dir / "out", runner, 1), progress);
+  ::close(fd);
+  ASSERT_EQ(rep.failed.size(), 1u);
+  EXPECT_HAS(rep.failed[0], s.cases[0].name + ": another run holds ");
+  EXPECT_HAS(progress.str(), "[sweep] BUSY ");
+  EXPECT_EQ(rep.started, 1);
+  EXPECT_EQ(rep.succeeded, 1);
+  EXPECT_FALSE(fs::exists(c0 / "failed.txt"));  // it is not failed: it runs elsewhere
+  const auto calls = lines(dir / "out" / "calls.txt");
+  ASSERT_EQ(calls.size(), 1u);
+  EXPECT_EQ(calls[0].rfind(s.cases[1].name + " fresh", 0), 0u);
+  // Released: the next sweep runs it.
+  const auto again = st::run_sweep(s, options(dir / "out", runner, 1), progress);
+  EXPECT_TRUE(again.failed.empty());
+  EXPECT_EQ(lines(dir / "out" / "calls.txt").size(), 2u);
 }
