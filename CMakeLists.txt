@@ -14,6 +14,13 @@ option(GRANLIFT_NATIVE "Tune for the build machine (-march=native); OFF for a po
 option(GRANLIFT_TESTS "Build the GoogleTest suite" ON)
 option(GRANLIFT_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(GRANLIFT_FLUID "Build the Navier-Stokes fluid solver (needs UMFPACK)" ON)
+# MPI domain decomposition (`mpirun -np N granlift run`, docs/parallel.md):
+# on when an MPI is found; OFF builds the single-process engine alone.
+find_package(MPI COMPONENTS CXX QUIET)
+option(GRANLIFT_MPI "Build the MPI domain decomposition (needs MPI, e.g. Debian's Open MPI)" ${MPI_CXX_FOUND})
+if(GRANLIFT_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "GRANLIFT_MPI is ON but no MPI was found: install libopenmpi-dev or pass -DGRANLIFT_MPI=OFF")
+endif()
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(GRANLIFT_NATIVE)

@@ -51,9 +51,18 @@ if(GRANLIFT_FLUID)
                 ${SSCONFIG_LIBRARY} INCLUDES ${UMFPACK_INCLUDE_DIR})
   set(GRANLIFT_FLUID_LIB granlift_fluid)
 endif()
+if(GRANLIFT_MPI)
+  granlift_part(parallel DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
+                MPI::MPI_CXX)
+  set(GRANLIFT_PARALLEL_LIB granlift_parallel)
+endif()
 granlift_part(cli DEPS granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_io granlift_measure granlift_cell granlift_stats
-              granlift_theory granlift_study granlift_report ${GRANLIFT_FLUID_LIB} CLI11::CLI11)
+              granlift_theory granlift_study granlift_report ${GRANLIFT_FLUID_LIB} ${GRANLIFT_PARALLEL_LIB}
+              CLI11::CLI11)
 if(GRANLIFT_FLUID)
   target_compile_definitions(granlift_cli PUBLIC GRANLIFT_HAVE_FLUID=1)
+endif()
+if(GRANLIFT_MPI)
+  target_compile_definitions(granlift_cli PUBLIC GRANLIFT_HAVE_MPI=1)
 endif()

@@ -11,6 +11,9 @@ foreach(part ${parts})
   if(NOT GRANLIFT_FLUID AND part STREQUAL "fluid")
     continue()
   endif()
+  if(part STREQUAL "parallel")
+    continue()  # below: run under mpirun
+  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
   if(srcs)
     add_executable(test_${part} ${srcs})
@@ -25,3 +28,22 @@ foreach(part ${parts})
     gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${part})
   endif()
 endforeach()
+
+# The MPI tests: one executable with its own main (MPI around GoogleTest),
+# run by mpirun with 1 to 4 ranks on any machine (--oversubscribe: more
+# ranks than cores; --bind-to none: ranks share cores). As root Open MPI
+# needs the two OMPI_ALLOW_RUN_AS_ROOT variables.
+if(GRANLIFT_MPI)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parallel/*.cpp)
+  add_executable(test_parallel ${srcs})
+  target_link_libraries(test_parallel PRIVATE granlift_parallel GTest::gtest)
+  set(GRANLIFT_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none)
+  set(GRANLIFT_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+      OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME parallel.domain.ranks_${ranks}
+             COMMAND ${GRANLIFT_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_parallel>)
+    set_tests_properties(parallel.domain.ranks_${ranks} PROPERTIES
+      ENVIRONMENT "${GRANLIFT_MPI_ENV}" LABELS parallel PROCESSORS ${ranks} TIMEOUT 900)
+  endforeach()
+endif()

@@ -7,7 +7,12 @@
 namespace granlift::integrate {
 
 void Simulation::setup(bool compute_initial_forces) {
-  if (neighbors.build(particles, box, time) && on_reorder) on_reorder(*this);
+  if (decomposition) {
+    decomposition->distribute(*this);
+    if (on_reorder) on_reorder(*this);
+  } else if (neighbors.build(particles, box, time) && on_reorder) {
+    on_reorder(*this);
+  }
   if (compute_initial_forces) {
     // Forces at t, leaving the contact history exactly as it was (LIGGGHTS'
     // setup does not update shear history either).
@@ -28,6 +33,7 @@ void Simulation::setup(bool compute_initial_forces) {
 
 void Simulation::step(bool sync) {
   if (!ready_) setup();
+  if (decomposition) sync = true;
   // Phase clock: adds the time since the last mark to `slot`.
   double mark = time_phases ? omp_get_wtime() : 0.0;
   const auto lap = [&](double& slot) {
@@ -40,9 +46,22 @@ void Simulation::step(bool sync) {
   if (!advanced_) initial_integrate(particles, dt);
   lap(phase_times.integrate);
   time += dt;
+  if (decomposition) decomposition->forward(*this);
   const bool rebuild = rebuild_next_step || neighbors.needs_rebuild(particles, time);
   lap(phase_times.rebuild_check);
-  if (rebuild) {
+  if (decomposition) {
+    // A cell search on any rank is one on all (particles migrate); a
+    // selection of the contact list is a rank's own.
+    const bool search = rebuild && (rebuild_next_step || !neighbors.candidates_hold(particles, time));
+    if (decomposition->agree(search ? 1 : 0) > 0) {
+      decomposition->distribute(*this);
+      if (on_reorder) on_reorder(*this);
+    } else if (rebuild) {
+      neighbors.refresh(particles, box, time);
+    }
+    rebuild_next_step = false;
+    lap(phase_times.build);
+  } else if (rebuild) {
     // A forced rebuild is a full one (the cell search too): a checkpoint
     // written after it resumes bitwise, since the resumed run starts with one.
     const bool permuted = rebuild_next_step ? neighbors.build(particles, box, time)

@@ -11,6 +11,7 @@
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "integrate/decomposition.hpp"
 #include "neighbor/verlet_list.hpp"
 
 namespace granlift::integrate {
@@ -40,6 +41,11 @@ class Simulation {
   std::function<void(Simulation&)> post_force;
   // Called after a rebuild that permuted particles (indices changed).
   std::function<void(Simulation&)> on_reorder;
+  // Under MPI, the domain decomposition this rank takes part in (not
+  // owned; null: one process). Its steps are all synchronised (no fused
+  // steps), the ghosts are refreshed after each drift, and the ranks agree
+  // on every list rebuild.
+  Decomposition* decomposition = nullptr;
   // Filled each step with the contacts on intruders when enabled.
   bool record_intruder_contacts = false;
   std::vector<contact::IntruderContact> intruder_contacts;

@@ -310,6 +310,15 @@ void VerletList::select_contacts(const Particles& p, const Box& box, bool take_a
   }
 }
 
+bool VerletList::candidates_hold(const Particles& p, double time) const {
+  // refresh()'s test, without its side effects.
+  if (!two_level() || x0_.size() != p.size() || tags_ != p.tag) return false;
+  const double since_build = time - build_time_;
+  const Top2 bulk = largest_displacements(p, x0_, y0_, z0_, settings_, since_build, intruders_);
+  const Top2 all = merge(bulk, displacements_of(p, intruders_, x0_, y0_, z0_, settings_, since_build));
+  return !closes(all, settings_, since_build, max_pair_cutoff_, settings_.skin - settings_.contact_skin);
+}
+
 bool VerletList::refresh(Particles& p, const Box& box, double time) {
   // The candidates still hold every pair that could be within contact_skin
   // now (closed by less than skin - contact_skin since the cell search)?

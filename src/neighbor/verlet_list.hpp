@@ -74,6 +74,11 @@ class VerletList {
   // list is selected again from the candidates if they are still good
   // enough, else (and one-level) build(). Returns build()'s value.
   bool refresh(Particles& p, const Box& box, double time);
+  // Whether refresh() would only select the contact list again (the
+  // candidates still hold every pair that could be within contact_skin);
+  // false if it would search the cells. Under MPI a cell search moves
+  // particles between ranks, so the ranks agree on it first.
+  bool candidates_hold(const Particles& p, double time) const;
   bool two_level() const {
     return settings_.contact_skin > 0.0 && settings_.contact_skin < settings_.skin;
   }
