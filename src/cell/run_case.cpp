@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <csignal>
@@ -31,20 +32,58 @@ std::string hms(double s) {
   return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
 }
 
+// What the measurements read. One process: the simulation's own particles
+// and list. Under MPI, on rank 0, every rank's owned particles (tag order)
+// and, for the xz field's contact virial, a list of them with the contacts'
+// history; the other ranks take part in the gathers and measure nothing.
+struct MeasuredState {
+  const Particles* particles = nullptr;
+  const neighbor::VerletList* list = nullptr;
+  std::size_t intruder = 0;
+  Particles gathered;
+  neighbor::VerletList gathered_list;
+};
+
+void view_of(MeasuredState& v, const ShearCell& cell, bool with_list) {
+  const auto& sim = cell.sim();
+  const integrate::Decomposition* dom = sim.decomposition;
+  v.particles = &sim.particles;
+  v.list = &sim.neighbors;
+  v.intruder = cell.intruder_index();
+  if (!dom) return;
+  v.gathered = dom->gather_particles(sim.particles);
+  const auto history = with_list ? dom->gather_history(sim) : decltype(dom->gather_history(sim)){};
+  if (dom->rank() != 0) return;
+  if (with_list) {
+    v.gathered_list = neighbor::VerletList(sim.neighbors.settings());
+    v.gathered_list.build(v.gathered, sim.box, sim.time);
+    v.gathered_list.import_history(v.gathered, history);
+  }
+  for (std::size_t i = 0; i < v.gathered.size(); ++i)
+    if (v.gathered.kind[i] == static_cast<std::uint8_t>(Kind::Intruder)) v.intruder = i;
+  v.particles = &v.gathered;
+  v.list = &v.gathered_list;
+}
+
 }  // namespace
 
 nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool resume,
-                        std::function<void(const std::string&)> progress) {
+                        std::function<void(const std::string&)> progress,
+                        integrate::Decomposition* domain) {
   namespace fs = std::filesystem;
   fs::create_directories(out_dir);
   const std::string ckpt = (fs::path(out_dir) / "checkpoint.bin").string();
   const std::string summary_path = (fs::path(out_dir) / "summary.json").string();
   const std::string ts_path = (fs::path(out_dir) / "timeseries.csv").string();
-  fs::remove(summary_path);  // never leave a stale summary beside a new run
+  // Under MPI every rank runs this loop; rank 0 alone writes files.
+  const bool root = !domain || domain->rank() == 0;
+  if (root) fs::remove(summary_path);  // never leave a stale summary beside a new run
 
   const auto wall_start = std::chrono::steady_clock::now();
   ShearCell cell(c);
   auto& sim = cell.sim();
+  sim.decomposition = domain;
+  MeasuredState view{&sim.particles, &sim.neighbors, cell.intruder_index(), {}, {}};
   std::vector<measure::Sample> samples;
   // Microstructure: surface maps, xz field, pathlines, snapshots.
   const auto& sc0 = cell.scales();
@@ -83,6 +122,10 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   if (resume && fs::exists(ckpt)) {
     std::string extra;
     cell.read_checkpoint(ckpt, samples, &extra);
+    if (domain && root && !cell.decomposition_matches())
+      std::fprintf(stderr, "granlift: note: %s was written with another rank grid; the run "
+                           "continues cut for %d ranks (the same statistics, other round-off)\n",
+                   ckpt.c_str(), domain->ranks());
     std::uint64_t len = 0;
     const std::size_t nb = profile.sums().size() * sizeof(double);
     if (extra.size() < sizeof len) throw std::runtime_error("checkpoint: missing measurement block");
@@ -95,9 +138,13 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     resumed = true;
   } else {
     sim.setup();
-    micro.maybe_snapshot(0, sim.particles);
+    if (micro.observes(0)) {
+      view_of(view, cell, false);
+      if (root) micro.maybe_snapshot(0, *view.particles);
+    }
   }
-  io::write_file_atomically((fs::path(out_dir) / "case.resolved.toml").string(), io::case_to_toml(c));
+  if (root)
+    io::write_file_atomically((fs::path(out_dir) / "case.resolved.toml").string(), io::case_to_toml(c));
 
   const double dt = sim.dt;
   std::uint64_t total = cell.total_steps();
@@ -106,7 +153,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   };
   const std::uint64_t sample_every = every(c.run.sample_interval);
   const std::uint64_t ckpt_every = every(c.output.checkpoint_interval);
-  const std::size_t n = sim.particles.size();
+  const std::size_t n = cell.counts().total;
 
   auto last_print = std::chrono::steady_clock::now();
   const std::uint64_t first_step = sim.step_count;
@@ -135,15 +182,22 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     }
     const bool sample_now = sample_every && sim.step_count % sample_every == 0;
     if (sample_now) samples.push_back(cell.sample());
-    if (sample_now && ph == 3) profile.add(sim.particles);
-    micro.after_step(sim.step_count, ph, sample_now, sim.particles, sim.box, sim.neighbors,
-                     sim.materials, cell.intruder_index(), sim.intruder_contacts);
+    const bool field_now = sample_now && ph == 3;
+    if (field_now || micro.observes(sim.step_count)) view_of(view, cell, field_now);
+    else if (!domain) view_of(view, cell, false);
+    const auto contacts = domain && ph == 3 ? domain->gather_intruder_contacts(sim.intruder_contacts)
+                                            : std::vector<contact::IntruderContact>{};
+    if (root) {
+      if (field_now) profile.add(*view.particles);
+      micro.after_step(sim.step_count, ph, sample_now, *view.particles, sim.box, *view.list,
+                       sim.materials, view.intruder, domain ? contacts : sim.intruder_contacts);
+    }
     if (ckpt_every && sim.step_count % ckpt_every == 0 && sim.step_count < total) {
-      cell.write_checkpoint(ckpt, samples, pack_extra());
-      measure::write_timeseries(ts_path, samples);
+      cell.write_checkpoint(ckpt, samples, root ? pack_extra() : std::string());
+      if (root) measure::write_timeseries(ts_path, samples);
     }
     const auto now = std::chrono::steady_clock::now();
-    if (progress && std::chrono::duration<double>(now - last_print).count() > 2.0) {
+    if (root && progress && std::chrono::duration<double>(now - last_print).count() > 2.0) {
       last_print = now;
       const double el = std::chrono::duration<double>(now - wall_start).count();
       const double done = static_cast<double>(sim.step_count - first_step);
@@ -169,6 +223,23 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   nlohmann::json j = run_summary(cell, samples, profile, perf);
   j["adaptive_measure"] = adaptive.summary(cell, samples);
   j["case"] = io::case_to_json(c);  // the case as given (adaptive_measure says how long phase 3 ran)
+  if (domain) {
+    // Each rank's share, summed over the ranks: the means per rank.
+    const auto st = domain->statistics();
+    double v[5] = {st["owned"].get<double>(), st["ghosts"].get<double>(),
+                   st["ghost_refresh_bytes"].get<double>(), st["migrated"].get<double>(),
+                   st["cell_searches"].get<double>()};
+    domain->sum(v, 5);
+    const double R = domain->ranks();
+    j["performance"]["ranks"] = domain->ranks();
+    j["performance"]["decomposition"] = {{"grid", domain->layout()["grid"]},
+                                         {"owned_per_rank", v[0] / R},
+                                         {"ghosts_per_rank", v[1] / R},
+                                         {"ghost_refresh_bytes_per_rank", v[2] / R},
+                                         {"migrated", v[3]},
+                                         {"cell_searches", v[4] / R}};
+  }
+  if (!root) return j;
   profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);

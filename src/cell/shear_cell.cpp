@@ -91,10 +91,23 @@ int ShearCell::phase() const { return protocol_.phases().at(sim_.step_count, sim
 void ShearCell::post_force(integrate::Simulation& s) {
   auto& p = s.particles;
   const std::size_t I = intruder_;
+  const integrate::Decomposition* dom = s.decomposition;
   ifx_ = p.fx[I]; ify_ = p.fy[I]; ifz_ = p.fz[I]; ity_ = p.ty[I];
   double ft = 0, fb = 0, fxt = 0, fxb = 0;
-  for (auto i : top_) { ft += p.fz[i]; fxt += p.fx[i]; }
-  for (auto i : bottom_) { fb += p.fz[i]; fxb += p.fx[i]; }
+  if (!dom) {
+    for (auto i : top_) { ft += p.fz[i]; fxt += p.fx[i]; }
+    for (auto i : bottom_) { fb += p.fz[i]; fxb += p.fx[i]; }
+  } else {
+    // Under MPI: each rank's owned wall particles and, where it is owned,
+    // the intruder; the sums are the ranks' partial sums in rank order.
+    for (auto i : top_) if (dom->owns(i)) { ft += p.fz[i]; fxt += p.fx[i]; }
+    for (auto i : bottom_) if (dom->owns(i)) { fb += p.fz[i]; fxb += p.fx[i]; }
+    const double own = dom->owns(I) ? 1.0 : 0.0;
+    double v[8] = {own * ifx_, own * ify_, own * ifz_, own * ity_, ft, fb, fxt, fxb};
+    dom->sum(v, 8);
+    ifx_ = v[0]; ify_ = v[1]; ifz_ = v[2]; ity_ = v[3];
+    ft = v[4]; fb = v[5]; fxt = v[6]; fxb = v[7];
+  }
   wall_fz_top_ = ft; wall_fz_bottom_ = fb; wall_fx_top_ = fxt; wall_fx_bottom_ = fxb;
 
   protocol_.update(s.step_count, s.dt, ft, fb);
@@ -112,12 +125,19 @@ ShearCell::WallLeaks ShearCell::wall_leaks() const {
   require_synchronised("wall_leaks");
   const auto& p = sim_.particles;
   const double h = protocol_.walls().half_gap, outer = h + 1.9 * scales_.d;
+  const integrate::Decomposition* dom = sim_.decomposition;
   WallLeaks w;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != kBed) continue;
+    if (p.kind[i] != kBed || (dom && !dom->owns(i))) continue;
     const double a = std::abs(p.z[i]);
     w.in_walls += a > h && a <= outer;
     w.beyond += a > outer;
+  }
+  if (dom) {
+    double v[2] = {static_cast<double>(w.in_walls), static_cast<double>(w.beyond)};
+    dom->sum(v, 2);
+    w.in_walls = static_cast<std::size_t>(v[0]);
+    w.beyond = static_cast<std::size_t>(v[1]);
   }
   return w;
 }
@@ -157,14 +177,25 @@ measure::Sample ShearCell::sample() const {
   // Bulk packing fraction: bed particle volume with centres in the slab
   // |z| < h - 4d, outside a sphere of 2 d_i about the intruder.
   const double d = scales_.d, zmax = w.half_gap - 4.0 * d, rex = 2.0 * scales_.d_i;
+  const integrate::Decomposition* dom = sim_.decomposition;
   double vol = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != kBed || std::abs(p.z[i]) >= zmax) continue;
+    if (p.kind[i] != kBed || std::abs(p.z[i]) >= zmax || (dom && !dom->owns(i))) continue;
     const double dx = sim_.box.minimum_image(p.x[i] - p.x[intruder_], 0);
     const double dy = sim_.box.minimum_image(p.y[i] - p.y[intruder_], 1);
     const double dz = p.z[i] - p.z[intruder_];
     if (dx * dx + dy * dy + dz * dz < rex * rex) continue;
     vol += 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i];
+  }
+  if (dom) {
+    // The intruder's spin and height from its owner (a ghost's velocities
+    // have had a kick of its partial sums); the volume from everybody.
+    const double own = dom->owns(intruder_) ? 1.0 : 0.0;
+    double v[3] = {vol, own * s.intruder_z, own * s.intruder_wy};
+    dom->sum(v, 3);
+    vol = v[0];
+    s.intruder_z = v[1];
+    s.intruder_wy = v[2];
   }
   const double region = A * 2.0 * zmax - 4.0 / 3.0 * kPi * rex * rex * rex;
   s.packing_fraction = region > 0 ? vol / region : 0.0;
@@ -192,7 +223,18 @@ void ShearCell::write_checkpoint(const std::string& path,
   h["forces"] = {{"intruder", {ifx_, ify_, ifz_, ity_}},
                  {"walls", {wall_fz_top_, wall_fz_bottom_, wall_fx_top_, wall_fx_bottom_}}};
   h["counts"] = {{"bed", counts_.bed}, {"wall", counts_.wall}, {"total", counts_.total}};
-  write_checkpoint_file(path, h, sim_.particles, sim_.neighbors.export_history(), samples, extra);
+  const integrate::Decomposition* dom = sim_.decomposition;
+  if (!dom) {
+    write_checkpoint_file(path, h, sim_.particles, sim_.neighbors.export_history(), samples, extra);
+    return;
+  }
+  // Under MPI rank 0 writes every rank's particles (in tag order) and each
+  // contact's history once: the file of a single process, whatever the
+  // rank count, plus the subdomain layout.
+  const Particles all = dom->gather_particles(sim_.particles);
+  const auto history = dom->gather_history(sim_);
+  h["decomposition"] = dom->layout();
+  if (dom->rank() == 0) write_checkpoint_file(path, h, all, history, samples, extra);
 }
 
 void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
@@ -264,6 +306,15 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
   // The checkpoint was written right after a list build from these very
   // positions: rebuilding now reproduces that list, then the history.
   sim_.neighbors = neighbor::VerletList(sim_.neighbors.settings());
+  if (auto* dom = sim_.decomposition) {
+    // The same rank grid cuts the cell as the interrupted run did (bitwise
+    // continuation); another one cuts it afresh (the run continues, with
+    // other round-off).
+    decomposition_matches_ = h.contains("decomposition") && dom->set_layout(h["decomposition"]);
+    sim_.setup(/*compute_initial_forces=*/false);
+    dom->import_history(sim_, d.history);
+    return;
+  }
   sim_.setup(/*compute_initial_forces=*/false);
   sim_.neighbors.import_history(sim_.particles, d.history);
 }

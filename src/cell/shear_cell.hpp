@@ -4,7 +4,10 @@
 // periodic in x and y, with an intruder at the origin. The walls follow the
 // wall protocol (control/wall_protocol.hpp): pressure P0, then fixed volume.
 // This class steps the cell with its boundary conditions and controllers,
-// samples it, and checkpoints it (cell/checkpoint.hpp).
+// samples it, and checkpoints it (cell/checkpoint.hpp). Under MPI
+// (sim().decomposition set) every rank holds one; step, sample, wall_leaks
+// and the checkpoint's reading and writing are collective (every rank calls
+// them), the sums over particles are reduced across the ranks.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -69,6 +72,9 @@ class ShearCell {
                        std::string* extra = nullptr);
 
   std::size_t intruder_index() const { return intruder_; }
+  // After read_checkpoint under MPI: whether the checkpoint was written
+  // with this rank grid (then the run continues bitwise).
+  bool decomposition_matches() const { return decomposition_matches_; }
   const control::WallProtocol& wall_protocol() const { return protocol_; }
 
  private:
@@ -87,6 +93,7 @@ class ShearCell {
   // Contact force and torque on the intruder at the last force evaluation.
   double ifx_ = 0, ify_ = 0, ifz_ = 0, ity_ = 0;
   double wall_fz_top_ = 0, wall_fz_bottom_ = 0, wall_fx_top_ = 0, wall_fx_bottom_ = 0;
+  bool decomposition_matches_ = false;
 };
 
 }  // namespace granlift::cell

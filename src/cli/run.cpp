@@ -1,7 +1,10 @@
-// `granlift run CASE --out DIR [--set section.key=value]... [--resume]`
+// `granlift run CASE --out DIR [--set section.key=value]... [--resume]
+// [--decomposition NX,NY,NZ]`, also under mpirun (docs/parallel.md).
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include "cell/run_case.hpp"
 #include "cli/inputs.hpp"
@@ -9,9 +12,22 @@
 
 #include <fmt/format.h>
 
+#ifdef GRANLIFT_HAVE_MPI
+#include "parallel/domain.hpp"
+#include "parallel/mpi_session.hpp"
+#endif
+
 namespace granlift::cli {
 
 namespace {
+// The number of processes an MPI launcher started this one among (Open
+// MPI's mpirun, a PMI launcher such as Slurm's srun), 1 if none did.
+int launched_ranks() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
+  return 1;
+}
+
 std::string fmt_summary(const nlohmann::json& j) {
   const auto& m = j["measure"];
   auto pm = [&](const char* q) {
@@ -54,6 +70,7 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
     std::string case_path, out;
     std::vector<std::string> sets;
     bool resume = false, quiet = false;
+    std::vector<int> decomposition{1, 1, 0};
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("run", "Run the shear-cell simulation of a case file");
@@ -63,6 +80,12 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--set", o->sets, "override a case key: section.key=value (repeatable)");
   cmd->add_flag("--resume", o->resume, "continue from DIR/checkpoint.bin if it exists (same case; only run.measure_time may differ)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_option("--decomposition", o->decomposition,
+                  "under mpirun: subdomains along x,y,z (0 = the rest of the ranks; default 1,1,0: "
+                  "slabs along z)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o, &ctx]() {
     const auto loaded = load_case_or_report("run", o->case_path, o->sets, ctx);
     if (!loaded) return;
@@ -72,8 +95,48 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;
       else std::cerr << line << "\n";
     };
-    const auto j = cell::run_case(c, o->out, o->resume,
-                                  o->quiet ? std::function<void(const std::string&)>() : progress);
+    const auto report = o->quiet ? std::function<void(const std::string&)>() : progress;
+    nlohmann::json j;
+#ifdef GRANLIFT_HAVE_MPI
+    const bool under_mpi = launched_ranks() > 1 || std::getenv("OMPI_COMM_WORLD_SIZE");
+#else
+    const bool under_mpi = launched_ranks() > 1;
+#endif
+    if (under_mpi) {
+#ifdef GRANLIFT_HAVE_MPI
+      parallel::MpiSession mpi;
+      std::unique_ptr<parallel::Domain> domain;
+      try {
+        const auto grid = parallel::rank_grid(
+            mpi.size(), {o->decomposition[0], o->decomposition[1], o->decomposition[2]});
+        domain = std::make_unique<parallel::Domain>(MPI_COMM_WORLD, grid);
+      } catch (const std::invalid_argument& e) {
+        if (mpi.rank() == 0)
+          std::cerr << "granlift run: error: --decomposition: " << e.what() << "\n";
+        ctx.exit_code = 2;
+        return;
+      }
+      try {
+        j = cell::run_case(c, o->out, o->resume, mpi.rank() == 0 ? report : nullptr, domain.get());
+      } catch (const std::exception& e) {
+        std::cerr << "granlift run (rank " << mpi.rank() << " of " << mpi.size() << "): error: "
+                  << e.what() << "\n";
+        mpi.abort(1);
+      }
+      if (mpi.rank() != 0) {
+        ctx.exit_code = 0;
+        return;
+      }
+#else
+      std::cerr << "granlift run: error: started by mpirun with " << launched_ranks()
+                << " ranks, but this granlift was built without MPI (GRANLIFT_MPI=OFF): "
+                   "rebuild with libopenmpi-dev installed, or run it without mpirun\n";
+      ctx.exit_code = 2;
+      return;
+#endif
+    } else {
+      j = cell::run_case(c, o->out, o->resume, report);
+    }
     if (tty && !o->quiet) std::cerr << "\n";
     std::cerr << fmt_summary(j) << "results: " << o->out << "/summary.json, " << o->out
               << "/timeseries.csv\n";

@@ -52,6 +52,10 @@ class Decomposition {
   virtual void import_history(Simulation& s,
                               const std::vector<neighbor::VerletList::HistoryEntry>& h) = 0;
 
+  // This rank's share now: owned and ghost particles, bytes it sends per
+  // ghost refresh, cell searches and migrations so far (summary.json).
+  virtual nlohmann::json statistics() const = 0;
+
   // The subdomain grid and its cuts (checkpointed: a resumed run with the
   // same ranks cuts the cell as the interrupted one did), and restoring it.
   virtual nlohmann::json layout() const = 0;

@@ -301,6 +301,14 @@ void Domain::import_history(integrate::Simulation& s,
   s.neighbors.import_history(s.particles, here);
 }
 
+nlohmann::json Domain::statistics() const {
+  return {{"owned", traffic_.owned},
+          {"ghosts", traffic_.ghosts},
+          {"ghost_refresh_bytes", traffic_.forward_bytes},
+          {"cell_searches", traffic_.distributes},
+          {"migrated", traffic_.migrated}};
+}
+
 nlohmann::json Domain::layout() const {
   return {{"ranks", size_}, {"grid", dims_}, {"cuts", grid_.cuts}};
 }

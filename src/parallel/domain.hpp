@@ -49,6 +49,7 @@ class Domain final : public integrate::Decomposition {
       const std::vector<contact::IntruderContact>& local) const override;
   void import_history(integrate::Simulation& s,
                       const std::vector<neighbor::VerletList::HistoryEntry>& h) override;
+  nlohmann::json statistics() const override;
   nlohmann::json layout() const override;
   bool set_layout(const nlohmann::json& l) override;
 
