@@ -3,7 +3,8 @@
 // with several cell searches, particles migrating between subdomains and
 // crossing the periodic faces. Positions, velocities, spins, forces,
 // torques and contact histories equal the single process to round-off, and
-// a given rank count repeats its own bits. Run with 1-4 ranks (ctest).
+// a given rank count repeats its own bits; on z slabs and on grids cut
+// across the periodic x and y faces. Run with 1-4 ranks (ctest).
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <omp.h>
@@ -163,9 +164,10 @@ const Reference& reference() {
 
 }  // namespace
 
-TEST(Domain, EqualsSingleProcessToRoundOff) {
+// The comparison of a decomposed run on `grid` with the single process.
+static void expect_equal_to_single_process(const std::array<int, 3>& grid) {
   const int n = world_size();
-  const DecomposedRun run = run_decomposed(parallel::rank_grid(n));
+  const DecomposedRun run = run_decomposed(grid);
   EXPECT_GE(run.distributes, 4u) << "several cell searches (migrations) within the test";
   if (world_rank() != 0) return;
   const Reference& ref = reference();
@@ -206,10 +208,10 @@ TEST(Domain, EqualsSingleProcessToRoundOff) {
       if (!hb.count(key)) hd = std::max({hd, std::abs(xi[0]), std::abs(xi[1]), std::abs(xi[2])});
     worst_h = std::max(worst_h, hd / hs);
   }
-  RecordProperty("ranks", n);
-  std::printf("[ ranks %d ] max relative difference: x %.3g v %.3g w %.3g f %.3g t %.3g history %.3g "
+  testing::Test::RecordProperty("ranks", n);
+  std::printf("[ ranks %d, grid %dx%dx%d ] max relative difference: x %.3g v %.3g w %.3g f %.3g t %.3g history %.3g "
               "(%zu migrations, %zu cell searches, %zu selections on all ranks)\n",
-              n, worst_x, worst_v, worst_w, worst_f, worst_t, worst_h, run.migrated, run.distributes,
+              n, grid[0], grid[1], grid[2], worst_x, worst_v, worst_w, worst_f, worst_t, worst_h, run.migrated, run.distributes,
               run.selections);
   constexpr double kTol = 1e-9;
   EXPECT_LT(worst_x, kTol);
@@ -218,6 +220,21 @@ TEST(Domain, EqualsSingleProcessToRoundOff) {
   EXPECT_LT(worst_f, kTol);
   EXPECT_LT(worst_t, kTol);
   EXPECT_LT(worst_h, kTol);
+}
+
+TEST(Domain, EqualsSingleProcessToRoundOff) {
+  expect_equal_to_single_process(parallel::rank_grid(world_size()));
+}
+
+TEST(Domain, ThreeDimensionalGridEqualsSingleProcessToRoundOff) {
+  // Cuts across the periodic x and y faces too (ghosts through the
+  // periodic images): 2 ranks 2x1x1, 3 ranks 1x3x1, 4 ranks 2x1x2.
+  const int n = world_size();
+  const std::array<int, 3> grid = n == 2   ? std::array<int, 3>{2, 1, 1}
+                                  : n == 3 ? std::array<int, 3>{1, 3, 1}
+                                  : n == 4 ? std::array<int, 3>{2, 1, 2}
+                                           : parallel::rank_grid(n);
+  expect_equal_to_single_process(grid);
 }
 
 TEST(Domain, RepeatsItsOwnBits) {
