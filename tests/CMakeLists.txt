@@ -35,14 +35,17 @@ endforeach()
 # The MPI tests: one executable with its own main (MPI around GoogleTest),
 # run by mpirun with 1 to 4 ranks on any machine (--oversubscribe: more
 # ranks than cores; --bind-to none: ranks share cores). As root Open MPI
-# needs the two OMPI_ALLOW_RUN_AS_ROOT variables.
+# needs the two OMPI_ALLOW_RUN_AS_ROOT variables; on a machine shared with
+# other jobs a rank waiting for another must yield its core
+# (mpi_yield_when_idle: without it 2 ranks ran 10x slower than 1 here).
 if(GRANLIFT_MPI)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parallel/*.cpp)
   add_executable(test_parallel ${srcs})
   target_link_libraries(test_parallel PRIVATE granlift_parallel GTest::gtest)
   set(GRANLIFT_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none)
   set(GRANLIFT_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-      OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive)
+      OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_mpi_yield_when_idle=1 OMP_NUM_THREADS=1
+      OMP_WAIT_POLICY=passive)
   foreach(ranks 1 2 3 4)
     add_test(NAME parallel.domain.ranks_${ranks}
              COMMAND ${GRANLIFT_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_parallel>)

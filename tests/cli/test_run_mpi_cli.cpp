@@ -29,9 +29,11 @@ std::string tiny_case(double pressure, double settle, double measure) {
          "\nthreads = 1\n[output]\ncheckpoint_interval = 0.02\n";
 }
 
-// mpirun as root on a machine with fewer cores than ranks.
+// mpirun as root on a machine with fewer cores than ranks, shared with
+// other jobs (waiting ranks yield their core).
 std::string mpirun(int ranks) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=passive " +
+  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1 "
+         "OMP_WAIT_POLICY=passive " +
          std::string(GRANLIFT_MPIEXEC) + " --oversubscribe --bind-to none -np " +
          std::to_string(ranks) + " " + GRANLIFT_BINARY;
 }
