@@ -4,7 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev zlib1g-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
-      python3-matplotlib)
+      python3-matplotlib python3-vtk9 lammps liggghts)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -36,7 +36,8 @@ endif()
 granlift_part(neighbor DEPS granlift_core)
 granlift_part(integrate DEPS granlift_core granlift_contact granlift_neighbor)
 granlift_part(control DEPS granlift_core)
-granlift_part(io DEPS granlift_theory granlift_core tomlplusplus::tomlplusplus)
+granlift_part(io DEPS ZLIB::ZLIB granlift_theory granlift_core tomlplusplus::tomlplusplus)
+include(${PROJECT_SOURCE_DIR}/cmake/provenance.cmake)  # build_info.cpp into granlift_io
 granlift_part(measure DEPS granlift_core granlift_stats granlift_contact granlift_neighbor granlift_io)
 granlift_part(cell DEPS ZLIB::ZLIB granlift_core granlift_contact granlift_neighbor granlift_integrate
               granlift_control granlift_measure granlift_io granlift_stats granlift_theory)

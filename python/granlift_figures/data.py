@@ -65,6 +65,17 @@ def read_csv(path):
     return header, rows
 
 
+def read_columns(path, columns):
+    """dict column -> float array of a CSV table (header line, '#' comment
+    lines skipped wherever they are), for the named columns; DataError naming
+    the file and the missing columns when it lacks some."""
+    header, raw = read_csv(path)
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise DataError("%s: missing column(s) %s" % (path, ", ".join(missing)))
+    return {c: np.array([to_float(r[c]) for r in raw]) for c in columns}
+
+
 class Row:
     """One case of results.csv. Every number is a column of the table (the
     flattened summary.json of the run): the scales, I, eta, C_D, Re_i and

@@ -17,6 +17,7 @@
 #include "cell/shear_cell.hpp"
 #include "cell/summary.hpp"
 #include "io/atomic_file.hpp"
+#include "io/provenance.hpp"
 #include "measure/microstructure.hpp"
 #include "measure/pathlines.hpp"
 #include "measure/velocity_profile.hpp"
@@ -58,6 +59,11 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
                           ? std::max<std::uint64_t>(1, std::llround(c.output.snapshot_interval / sim.dt))
                           : 0;
   ms.dt = sim.dt;
+  ms.vtk.zlib = c.output.vtk_compression == io::VtkCompression::Zlib;
+  ms.vtk.provenance = io::provenance_json(io::collect_provenance()).dump();
+  ms.dump_every = c.output.dump_interval > 0
+                      ? std::max<std::uint64_t>(1, std::llround(c.output.dump_interval / sim.dt))
+                      : 0;
   // Pathline seeds of fig 9, the same rule as the fluid's (measure/pathlines.hpp).
   const auto seeding = measure::fig9_seeding(sc0.d_i, sc0.d, c.flow.slip_velocity, c.flow.shear_rate);
   ms.path_spacing = seeding.spacing;
@@ -95,9 +101,11 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     resumed = true;
   } else {
     sim.setup();
-    micro.maybe_snapshot(0, sim.particles);
+    micro.maybe_snapshot(0, sim.particles, sim.box, cell.wall_protocol().walls().half_gap);
   }
   io::write_file_atomically((fs::path(out_dir) / "case.resolved.toml").string(), io::case_to_toml(c));
+  io::record_run_session((fs::path(out_dir) / "provenance.json").string(), io::collect_provenance(),
+                         !resumed);
 
   const double dt = sim.dt;
   std::uint64_t total = cell.total_steps();
@@ -136,7 +144,8 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     const bool sample_now = sample_every && sim.step_count % sample_every == 0;
     if (sample_now) samples.push_back(cell.sample());
     if (sample_now && ph == 3) profile.add(sim.particles);
-    micro.after_step(sim.step_count, ph, sample_now, sim.particles, sim.box, sim.neighbors,
+    micro.after_step(sim.step_count, ph, sample_now, sim.particles, sim.box,
+                     cell.wall_protocol().walls().half_gap, sim.neighbors,
                      sim.materials, cell.intruder_index(), sim.intruder_contacts);
     if (ckpt_every && sim.step_count % ckpt_every == 0 && sim.step_count < total) {
       cell.write_checkpoint(ckpt, samples, pack_extra());
@@ -172,7 +181,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);
-  micro.write_outputs();  // surface.csv/.vtp, field_xz.csv, pathlines.csv
+  micro.write_outputs(sim.time, sim.box, cell.wall_protocol().walls().half_gap);
   io::write_file_atomically(summary_path, j.dump(2) + "\n");
   return j;
 }

@@ -210,6 +210,9 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
     const auto here = io::case_to_json(spec_);
     stored_measure = stored.at("run").at("measure_time").get<double>();
     stored["run"]["measure_time"] = here["run"]["measure_time"];
+    // Output keys an older build did not know take this case's value.
+    for (const auto& [k, v] : here["output"].items())
+      if (stored.contains("output") && !stored["output"].contains(k)) stored["output"][k] = v;
     if (stored != here)
       throw CheckpointError("checkpoint '" + path +
                             "' belongs to a different case: run without --resume, or use the "

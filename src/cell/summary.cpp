@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/provenance.hpp"
 #include "stats/correlated_mean.hpp"
 #include "theory/granular_scaling.hpp"
 
@@ -53,6 +54,7 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                "sem = standard error of the mean accounting for time correlation (Zhang 2006)";
   j["case"] = io::case_to_json(c);
   j["version"] = GRANLIFT_VERSION;
+  j["provenance"] = io::provenance_json(io::collect_provenance());  // the process that wrote it
   const auto leaks = cell.wall_leaks();
   j["particles"] = {{"total", cell.counts().total}, {"bed", cell.counts().bed},
                     {"wall", cell.counts().wall}, {"intruder", 1},

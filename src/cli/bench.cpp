@@ -1,7 +1,8 @@
 // `granlift bench`: the speed of one steady shearing state, and the same
 // state written for LIGGGHTS 3.8 (data file + input script with the same
 // particles, contact model, material, time step, controller and neighbour
-// settings), so that bench/run.sh can time both codes side by side.
+// settings, io/lammps_export.hpp), so that bench/run.sh can time both codes
+// side by side.
 #include <omp.h>
 
 #include <algorithm>
@@ -13,84 +14,26 @@
 
 #include <fmt/format.h>
 
+#include "cell/export_state.hpp"
 #include "cell/shear_cell.hpp"
 #include "cli/commands.hpp"
+#include "contact/touching.hpp"
 
 namespace granlift::cli {
 
 namespace {
 
+// The same state for LIGGGHTS (io/lammps_export.hpp): `repeats` runs of
+// `steps` steps after a `run 0`, as bench/run.sh times them.
 void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long steps, int repeats,
                     double skin) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
-  const auto& sim = cell.sim();
-  const auto& p = sim.particles;
-  const auto& c = cell.spec();
-  const auto& sc = cell.scales();
-  double zmin = 1e9, zmax = -1e9, ztop = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    zmin = std::min(zmin, p.z[i] - p.radius[i]);
-    zmax = std::max(zmax, p.z[i] + p.radius[i]);
-  }
-  const auto s = cell.sample();
-  ztop = s.z_top;
-  // Types: 1 bed, 2 top wall, 3 bottom wall, 4 intruder.
-  auto type = [&](std::size_t i) {
-    if (p.kind[i] == static_cast<std::uint8_t>(Kind::Bed)) return 1;
-    if (p.kind[i] == static_cast<std::uint8_t>(Kind::Wall)) return p.z[i] > 0 ? 2 : 3;
-    return 4;
-  };
-  {
-    std::ofstream f(fs::path(dir) / "data.lmp");
-    f << "granlift shear-cell state for LIGGGHTS (atom_style granular), SI units\n\n";
-    f << p.size() << " atoms\n4 atom types\n\n";
-    f << fmt::format("{:.17g} {:.17g} xlo xhi\n", sim.box.lo[0], sim.box.hi[0]);
-    f << fmt::format("{:.17g} {:.17g} ylo yhi\n", sim.box.lo[1], sim.box.hi[1]);
-    f << fmt::format("{:.17g} {:.17g} zlo zhi\n\n", zmin - 0.01, zmax + 0.01);
-    f << "Atoms\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double dens = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
-      f << fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, type(i), 2 * p.radius[i],
-                       dens, sim.box.wrap(p.x[i], 0), sim.box.wrap(p.y[i], 1), p.z[i]);
-    }
-    f << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i)
-      f << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, p.vx[i], p.vy[i],
-                       p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
-  }
-  const double g = c.flow.shear_rate, u0 = c.u0();
-  const double rex = c.controller.exclusion_radius * sc.d_i;
-  const auto& m = c.material;
-  std::ofstream f(fs::path(dir) / "in.shear");
-  f << "# The granlift shear cell (He et al., JFM) in LIGGGHTS 3.8, same state as granlift bench.\n";
-  f << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
-       "communicate single vel yes\nunits si\nprocessors * * *\n";
-  f << "read_data data.lmp\n";
-  f << fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", skin);
-  f << fmt::format("fix m1 all property/global youngsModulus peratomtype {0} {0} {0} {0}\n", m.youngs_modulus);
-  f << fmt::format("fix m2 all property/global poissonsRatio peratomtype {0} {0} {0} {0}\n", m.poisson_ratio);
-  f << "fix m3 all property/global coefficientRestitution peratomtypepair 4";
-  for (int k = 0; k < 16; ++k) f << " " << m.restitution;
-  f << "\nfix m4 all property/global coefficientFriction peratomtypepair 4";
-  for (int k = 0; k < 16; ++k) f << " " << m.friction;
-  f << "\npair_style gran model hertz tangential history\npair_coeff * *\n";
-  f << fmt::format("timestep {:.17g}\n", sim.dt);
-  f << "group bed type 1\ngroup walltop type 2\ngroup wallbot type 3\ngroup intruder type 4\n"
-       "group frozen type 2 3 4\n";
-  // Frozen particles are infinitely heavy in m*, as in granlift (LIGGGHTS pair_gran_base.h: m* = m_other).
-  f << "fix frz frozen freeze\n";
-  f << fmt::format("fix mvt walltop move linear {:.17g} 0.0 0.0\n", g * ztop + u0);
-  f << fmt::format("fix mvb wallbot move linear {:.17g} 0.0 0.0\n", -g * ztop + u0);
-  f << "fix integr bed nve/sphere\n";
-  // The streamwise stabilising force K_s (gamma0 z + u0 - u) outside r_excl.
-  f << fmt::format("variable ks equal {:.17g}\nvariable g equal {:.17g}\nvariable u0 equal {:.17g}\n"
-                   "variable rex2 equal {:.17g}\n",
-                   sc.controller_gain, g, u0, rex * rex);
-  f << "variable fxc atom v_ks*(v_g*z+v_u0-vx)*((x*x+y*y+z*z)>v_rex2)\n";
-  f << "fix ctl bed addforce v_fxc 0.0 0.0\n";
-  f << "thermo 1000\nrun 0\n";
-  for (int r = 0; r < repeats; ++r) f << "run " << steps << "\n";
+  const auto state = cell::lammps_state(cell, skin);
+  std::string runs;
+  for (int r = 0; r < repeats; ++r) runs += "run " + std::to_string(steps) + "\n";
+  io::write_lammps_data((fs::path(dir) / "data.lmp").string(), state);
+  io::write_liggghts_input((fs::path(dir) / "in.shear").string(), state, "data.lmp", runs);
 }
 
 }  // namespace
@@ -197,17 +140,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
       sim.time_phases = false;
       // Listed bulk pairs that touch now: the share of the list the contact
       // law does real work for (the rest are within the skin only).
-      std::size_t touching = 0;
-      {
-        const auto& p = sim.particles;
-        const auto& nl = sim.neighbors;
-        const MinimumImage image(sim.box);
-        contact::PairState s;
-        for (std::size_t k = 0; k < nl.pair_count(); ++k) {
-          contact::fill_pair_geometry(p, image, nl.owner[k], nl.partner[k], s);
-          touching += contact::in_contact(s);
-        }
-      }
+      const std::size_t touching = contact::touching_pairs(sim.particles, sim.box, sim.neighbors);
       std::vector<double> sorted = rates;
       std::sort(sorted.begin(), sorted.end());
       // Mean microseconds per step in each part of it, in the median repeat

@@ -19,5 +19,7 @@ void add_theory_command(CLI::App&, CommandContext&);
 void add_sweep_command(CLI::App&, CommandContext&);
 void add_fluid_command(CLI::App&, CommandContext&);
 void add_report_command(CLI::App&, CommandContext&);
+void add_plot_command(CLI::App&, CommandContext&);
+void add_export_command(CLI::App&, CommandContext&);
 
 }  // namespace granlift::cli

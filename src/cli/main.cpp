@@ -4,13 +4,14 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "io/provenance.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"granlift " GRANLIFT_VERSION
                ": lift and drag on an intruder sphere in granular shear flow "
                "(DEM, statistics, theory, fluid analogue)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", GRANLIFT_VERSION);
+  app.set_version_flag("--version", granlift::io::version_text());
   granlift::cli::CommandContext ctx;
   granlift::cli::add_collide_command(app, ctx);
   granlift::cli::add_run_command(app, ctx);
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   granlift::cli::add_theory_command(app, ctx);
   granlift::cli::add_sweep_command(app, ctx);
   granlift::cli::add_report_command(app, ctx);
+  granlift::cli::add_plot_command(app, ctx);
+  granlift::cli::add_export_command(app, ctx);
 #ifdef GRANLIFT_HAVE_FLUID
   granlift::cli::add_fluid_command(app, ctx);
 #endif

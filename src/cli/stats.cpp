@@ -1,8 +1,12 @@
 // `granlift stats FILE --column NAME [--skip-until T]`: mean and standard
 // error of one column of a time series, with the temporal correlation taken
 // into account as in the paper's error bars (Zhang 2006, Metrologia 43, S276),
-// and Flyvbjerg–Petersen blocking alongside. Prints one JSON object.
+// and Flyvbjerg–Petersen blocking alongside. Prints one JSON object; with
+// --running N also the estimate of growing windows, with --halves the first
+// and second halves compared (stats/steadiness.hpp), which `granlift plot`
+// draws.
 // Exit 2 for a bad command line, file, column or value (the message names it).
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -14,6 +18,7 @@
 
 #include "cli/commands.hpp"
 #include "stats/correlated_mean.hpp"
+#include "stats/steadiness.hpp"
 #include "stats/table.hpp"
 
 namespace granlift::cli {
@@ -25,7 +30,13 @@ struct StatsOptions {
   double skip_until_value = 0.0;
   std::optional<double> skip_until;  // set from skip_until_value if given
   std::string format = "auto";
+  std::size_t running = 0;  // window lengths of the running estimate; 0 = none
+  bool halves = false;
 };
+
+nlohmann::json estimate_json(const stats::MeanEstimate& m) {
+  return {{"mean", m.mean}, {"sem", m.sem}, {"n", m.n}, {"n_eff", m.n_eff}};
+}
 
 stats::TableFormat parse_format(const std::string& s) {
   if (s == "auto") return stats::TableFormat::Auto;
@@ -57,6 +68,13 @@ void add_stats_command(CLI::App& app, CommandContext& ctx) {
                                "is < T");
   cmd->add_option("--format", opt->format, "input format: auto (default), csv or thermo")
       ->check(CLI::IsMember({"auto", "csv", "thermo"}));
+  cmd->add_option("--running", opt->running,
+                  "also the estimate of the first n rows for N window lengths up to all rows "
+                  "(\"running\": n, time = first column of row n, mean, sem, n_eff)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  cmd->add_flag("--halves", opt->halves,
+                "also compare the means of the first and second halves (\"halves\": "
+                "difference, its SE, agree = within 2 SE); needs 8 rows");
   cmd->callback([opt, skip, &ctx]() {
     if (skip->count() > 0) opt->skip_until = opt->skip_until_value;
     stats::ColumnRequest req;
@@ -79,6 +97,17 @@ void add_stats_command(CLI::App& app, CommandContext& ctx) {
           "; need at least 2");
     }
     const stats::MeanEstimate m = stats::mean_with_error(data.values);
+    std::vector<double> times;
+    if (opt->running > 0) {
+      stats::ColumnRequest treq = req;
+      treq.column = data.header.at(0);
+      times = stats::read_column(opt->file, treq).values;
+    }
+    if (opt->halves && data.values.size() < 8) {
+      ctx.exit_code = 2;
+      throw std::runtime_error(fmt::format("{}: --halves: column '{}' has {} sample(s); need at least 8",
+                                           opt->file, opt->column, data.values.size()));
+    }
     nlohmann::json j;
     j["file"] = opt->file;
     j["column"] = opt->column;
@@ -95,6 +124,25 @@ void add_stats_command(CLI::App& app, CommandContext& ctx) {
     j["blocking_converged"] = m.blocking_converged;
     j["rows_skipped"] = data.rows_skipped;
     j["skip_until"] = opt->skip_until ? nlohmann::json(*opt->skip_until) : nlohmann::json(nullptr);
+    if (opt->running > 0) {
+      nlohmann::json r = nlohmann::json::array();
+      for (const auto& e : stats::running_estimates(data.values, times, opt->running)) {
+        auto x = estimate_json(e.estimate);
+        x["time"] = e.time;
+        r.push_back(x);
+      }
+      j["running"] = r;
+    }
+    if (opt->halves) {
+      const auto h = stats::compare_halves(data.values);
+      j["halves"] = {{"first", estimate_json(h.first)},
+                     {"second", estimate_json(h.second)},
+                     {"difference", h.difference},
+                     {"difference_sem", h.difference_sem},
+                     {"sigmas", std::isfinite(h.sigmas) ? nlohmann::json(h.sigmas) : nlohmann::json(nullptr)},
+                     {"agree", h.agree},
+                     {"rule", "second half mean - first half mean within 2 x hypot(SE1, SE2)"}};
+    }
     j["method"] =
         "Zhang (2006): s/sqrt(n) sqrt(g), g = 1 + (2/n) sum_{k<=n_c} (n-k) r_k, n_c = last lag "
         "before the first |r_k| <= 1.96 sigma_k (Bartlett), n_c <= n/4";

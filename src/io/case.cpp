@@ -152,6 +152,11 @@ const std::vector<KeyDef>& keys() {
                              std::get<std::int64_t>(v), -1, 1 << 30));
                        }});
     v.push_back(GL_REAL(output, field_bin, output, "in d, xz bin size of the flow field"));
+    v.push_back(GL_REAL(output, dump_interval, output,
+                        "simulated s between LAMMPS dump files (dumps/), 0 = off"));
+    v.push_back(choice_key<VtkCompression>(
+        "output", "vtk_compression", "binary arrays of the ParaView files", {"zlib", "none"},
+        [](CaseSpec& c) -> VtkCompression& { return c.output.vtk_compression; }));
     return v;
   }();
   return k;
@@ -511,6 +516,7 @@ void check(const CaseSpec& c) {
     bad("run.seed", std::to_string(c.run.seed), "must be in [0, 2^63)");
   nonneg("output.checkpoint_interval", c.output.checkpoint_interval, "simulated s; 0 = off");
   nonneg("output.snapshot_interval", c.output.snapshot_interval, "simulated s; 0 = off");
+  nonneg("output.dump_interval", c.output.dump_interval, "simulated s; 0 = off");
   // At least 2 polar bands x 4 azimuthal sectors; the upper bound keeps the
   // map's memory and the CSV small (a bin must still see many contacts).
   if (c.output.surface_bins < 8 || c.output.surface_bins > 100000)

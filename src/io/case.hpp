@@ -71,6 +71,8 @@ struct RunSpec {
   int threads = 0;                // 0 = all cores
 };
 
+enum class VtkCompression { Zlib, None };
+
 struct OutputSpec {
   double checkpoint_interval = 0.5;  // simulated s; 0 = off
   double snapshot_interval = 0.0;    // simulated s; 0 = off
@@ -79,6 +81,9 @@ struct OutputSpec {
   // and the xz bin size of the flow field, in bed diameters d.
   int surface_bins = 400;
   double field_bin = 0.5;
+  double dump_interval = 0.0;  // simulated s between LAMMPS text dumps; 0 = off
+  // The ParaView files' binary arrays: zlib-compressed or raw.
+  VtkCompression vtk_compression = VtkCompression::Zlib;
 };
 
 struct CaseSpec {

@@ -142,6 +142,25 @@ std::vector<FieldBin> FlowField::bins() const {
   return out;
 }
 
+void FlowField::write_vti(const std::string& path, double time, const io::VtkOptions& o) const {
+  const auto b = bins();
+  io::CellArray vel{"velocity", 3, {}}, phi{"packing_fraction", 1, {}}, P{"pressure", 1, {}},
+      Pk{"pressure_kinetic", 1, {}}, n{"samples", 1, {}};
+  for (const auto& c : b) {
+    vel.values.insert(vel.values.end(), {c.u, 0.0, c.w});
+    phi.values.push_back(c.packing_fraction);
+    P.values.push_back(c.pressure);
+    Pk.values.push_back(c.pressure_kinetic);
+    n.values.push_back(static_cast<double>(c.samples));
+  }
+  io::ImageGrid g;
+  g.cells = {nx_, 1, nz_};
+  g.origin = {-0.5 * s_.length, -s_.slab_half_width, -0.5 * nz_ * dz_};
+  g.spacing = {dx_, 2.0 * s_.slab_half_width, dz_};
+  if (!io::write_image_vti(path, g, {vel, phi, P, Pk, n}, time, o))
+    throw std::runtime_error("cannot write " + path);
+}
+
 bool FlowField::velocity_at(double x, double z, double& u, double& w) const {
   // Bilinear between bin centres; periodic in x.
   const double Vb = dx_ * dz_ * 2.0 * s_.slab_half_width;

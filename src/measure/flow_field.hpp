@@ -35,6 +35,7 @@
 #include "contact/material.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "io/vtk.hpp"
 #include "measure/pathlines.hpp"
 #include "neighbor/verlet_list.hpp"
 
@@ -84,6 +85,11 @@ class FlowField {
 
   // DIR/field_xz.csv and DIR/pathlines.csv (units line after the header).
   void write_csv(const std::string& path) const;
+  // The same field for ParaView (ImageData, cell data per bin: velocity
+  // (u, 0, w) relative to the intruder, packing_fraction, pressure,
+  // pressure_kinetic, samples), in coordinates relative to the intruder
+  // centre, the slab |y| <= slab_half_width one cell thick.
+  void write_vti(const std::string& path, double time, const io::VtkOptions& o) const;
   static void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines);
 
   std::string serialize() const;

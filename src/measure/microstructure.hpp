@@ -2,8 +2,8 @@
 // The microstructure outputs of a run (He et al., JFM, §3.4-3.5):
 // the intruder surface stress maps (every step of the measure phase), the
 // xz flow field (every sample of the measure phase) with its pathlines,
-// and the ParaView particle snapshots (every output.snapshot_interval, all
-// phases). run_case owns one, feeds it after each step, stores its state
+// the ParaView particle snapshots (every output.snapshot_interval, all
+// phases) and the LAMMPS dumps (every output.dump_interval, all phases). run_case owns one, feeds it after each step, stores its state
 // in the checkpoint and asks it to write its files at the end.
 #include <cstdint>
 #include <string>
@@ -13,6 +13,7 @@
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "io/vtk.hpp"
 #include "measure/flow_field.hpp"
 #include "measure/surface_map.hpp"
 #include "neighbor/verlet_list.hpp"
@@ -25,6 +26,8 @@ struct MicrostructureSettings {
   double intruder_radius = 0.0075;  // m
   FlowFieldSettings field;
   std::uint64_t snapshot_every = 0;  // steps; 0 = no snapshots
+  std::uint64_t dump_every = 0;      // steps between LAMMPS dumps (dumps/); 0 = none
+  io::VtkOptions vtk;                // compression and provenance of the ParaView files
   double dt = 1e-5;                  // s, time step (snapshot times)
   // Pathlines (fig 9): seeds every `path_spacing` in |z| <= path_z_max,
   // points every 0.05 s / 5 (the figure marks every 0.05 s), at most
@@ -37,20 +40,26 @@ class Microstructure {
   explicit Microstructure(const MicrostructureSettings& s);
 
   // After each step: `step` is the step count now, `phase` the phase now,
-  // `sample_now` whether run_case takes a sample at this step.
+  // `sample_now` whether run_case takes a sample at this step, `half_gap`
+  // the walls' planes z = +-half_gap.
   void after_step(std::uint64_t step, int phase, bool sample_now, const Particles& p,
-                  const Box& box, const neighbor::VerletList& list,
+                  const Box& box, double half_gap, const neighbor::VerletList& list,
                   const contact::MaterialTable& materials, std::size_t intruder,
                   const std::vector<contact::IntruderContact>& contacts);
-  // A snapshot now if `step` is on the snapshot grid (also used for step 0).
-  void maybe_snapshot(std::uint64_t step, const Particles& p);
+  // A snapshot now if `step` is on the snapshot grid, a dump if on the dump
+  // grid (also used for step 0).
+  void maybe_snapshot(std::uint64_t step, const Particles& p, const Box& box, double half_gap);
   // Whether after_step reads the particles at `step` other than at sample
   // steps (a snapshot): the step must then end synchronised.
   bool observes(std::uint64_t step) const {
-    return s_.snapshot_every != 0 && step % s_.snapshot_every == 0;
+    return (s_.snapshot_every != 0 && step % s_.snapshot_every == 0) ||
+           (s_.dump_every != 0 && step % s_.dump_every == 0);
   }
-  // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv.
-  void write_outputs() const;
+  // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv, and for
+  // ParaView field_xz.vti, cell.vtp (box and walls at `time`) and run.pvd
+  // (snapshots: particles part 0, walls part 1; at `time` the cell, part 1,
+  // and the field, part 2).
+  void write_outputs(double time, const Box& box, double half_gap) const;
 
   const SurfaceMap& surface() const { return surface_; }
   const FlowField& field() const { return field_; }
@@ -59,6 +68,7 @@ class Microstructure {
   void deserialize(const std::string& bytes);
 
  private:
+  std::vector<io::PvdEntry> snapshot_entries(std::uint64_t up_to_step) const;
   MicrostructureSettings s_;
   SurfaceMap surface_;
   FlowField field_;

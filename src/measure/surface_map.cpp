@@ -135,7 +135,7 @@ void SurfaceMap::write_csv(const std::string& path) const {
   });
 }
 
-void SurfaceMap::write_vtp(const std::string& path) const {
+void SurfaceMap::write_vtp(const std::string& path, const io::VtkOptions& o) const {
   // Each bin is a polygon through its corners with its edges subdivided so
   // that the sphere looks round in ParaView; a polar edge (theta = 0 or pi)
   // collapses to one vertex.
@@ -174,7 +174,7 @@ void SurfaceMap::write_vtp(const std::string& path) const {
     A.values.push_back(s.area);
     C.values.push_back(s.contacts);
   }
-  if (!io::write_polygons_vtp(path, pts, conn, offs, {P, S, Pz, Tz, Sz, A, C}))
+  if (!io::write_polygons_vtp(path, pts, conn, offs, {P, S, Pz, Tz, Sz, A, C}, o))
     throw std::runtime_error("cannot write " + path);
 }
 

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "io/vtk.hpp"
+
 #include "contact/pair_forces.hpp"
 
 namespace granlift::measure {
@@ -86,7 +88,7 @@ class SurfaceMap {
   void write_csv(const std::string& path) const;
   // DIR/surface.vtp: the bins as polygons on the sphere (intruder frame,
   // m), cell data P, shear vector, P_z, tau_z, sigma_z, area, contacts.
-  void write_vtp(const std::string& path) const;
+  void write_vtp(const std::string& path, const io::VtkOptions& o = {}) const;
 
   // Exact binary state for checkpoints (resumed runs stay bitwise equal).
   std::string serialize() const;

@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "io/atomic_file.hpp"
+#include "io/provenance.hpp"
 #include "study/lift_fits.hpp"
 #include "study/sweep.hpp"
 
@@ -76,6 +77,9 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
   std::vector<Row> rows;
   std::set<std::string> columns;
   std::vector<std::pair<LiftSetKey, LiftPoint>> points;  // the done runs, for fits.csv
+  // Which build ran each case: results.provenance.json beside the table
+  // (strings of many words do not belong in its columns).
+  nlohmann::json case_provenance = nlohmann::json::object();
   for (const auto& d : dirs) {
     Row row;
     const std::string name = d.filename().string();
@@ -104,6 +108,8 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
           rep.problems.push_back(fmt::format("{}: {}", (d / "case.toml").string(), e.what()));
       }
     }
+    case_provenance[name] = doc.contains("provenance") ? doc["provenance"] : nlohmann::json(nullptr);
+    doc.erase("provenance");
     std::vector<std::pair<std::string, nlohmann::json>> flat;
     flatten(doc, "", flat);
     for (auto& [k, v] : flat) {
@@ -136,6 +142,14 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     csv += "\n";
   }
   io::write_file_atomically((out_dir / "results.csv").string(), csv);
+  io::write_file_atomically(
+      (out_dir / "results.provenance.json").string(),
+      nlohmann::json{{"about", "provenance of results.csv: the build and command that gathered it, "
+                               "and per case (by name) the one that wrote its summary.json (null: "
+                               "no summary)"},
+                     {"gathered_by", io::provenance_json(io::collect_provenance())},
+                     {"cases", case_provenance}}
+              .dump(2) + "\n");
   rep.rows = static_cast<int>(rows.size());
 
   auto sets = lift_sets(std::move(points));

@@ -2,6 +2,10 @@
 // field_xz.csv, pathlines.csv, snapshots + snapshots.pvd; a run killed in
 // the measure phase and resumed writes them bitwise identical.
 #include <gtest/gtest.h>
+
+#include <iostream>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,6 +50,19 @@ fs::path scratch(const std::string& name) { return test_support::scratch("micro-
 int run(const std::string& args) { return test_support::run_granlift(args); }
 using test_support::slurp;
 
+// A file without its provenance field data (the date and command line of
+// the process that wrote it): what must be the same bits after a resume.
+std::string without_provenance(const fs::path& p) {
+  std::string t = slurp(p);
+  const std::string open = "<Array type=\"String\" Name=\"provenance\"";
+  for (auto a = t.find(open); a != std::string::npos; a = t.find(open)) {
+    const auto b = t.find("</Array>", a);
+    if (b == std::string::npos) break;
+    t.erase(a, b + 8 - a);
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
@@ -78,8 +95,45 @@ TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
   ASSERT_FALSE(fs::exists(b / "summary.json")) << "the run finished before it could be killed";
   ASSERT_FALSE(fs::exists(b / "surface.csv"));
   ASSERT_EQ(run("run " + c + " --quiet --resume --out " + b.string()), 0);
-  for (const char* f : {"surface.csv", "surface.vtp", "field_xz.csv", "pathlines.csv", "snapshots.pvd"})
-    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs after kill + resume";
-  EXPECT_EQ(slurp(a / "snapshots" / "snap_000003.vtp"), slurp(b / "snapshots" / "snap_000003.vtp"));
+  for (const char* f : {"surface.csv", "surface.vtp", "field_xz.csv", "pathlines.csv", "snapshots.pvd",
+                        "field_xz.vti", "cell.vtp", "run.pvd"})
+    EXPECT_EQ(without_provenance(a / f), without_provenance(b / f)) << f << " differs after kill + resume";
+  EXPECT_EQ(without_provenance(a / "snapshots" / "snap_000003.vtp"),
+            without_provenance(b / "snapshots" / "snap_000003.vtp"));
+  EXPECT_NE(slurp(b / "field_xz.vti").find("Name=\"provenance\""), std::string::npos);
+
+  // A second reader (VTK's own, python3-vtk9) opens the zlib-compressed files.
+  const auto r = test_support::capture(
+      "/usr/bin/python3 " + (fs::path(GRANLIFT_TEST_SOURCE_DIR) / "tests/cli/read_vtk.py").string() +
+      " " + (b / "field_xz.vti").string() + " " + (b / "cell.vtp").string() + " " +
+      (b / "snapshots" / "snap_000003.vtp").string() + " " + (b / "run.pvd").string());
+  if (r.rc == 3) {
+    std::cout << "[ SKIPPED ] VTK read-back: no python3 vtk module (apt-get install python3-vtk9)\n";
+  } else {
+    ASSERT_EQ(r.rc, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& vti = j[(b / "field_xz.vti").string()];
+    // field_bin = 1 d over l_x = 4 d_i = 4 d: 4 cells in x.
+    EXPECT_EQ(vti["dimensions"][0], 5);
+    EXPECT_EQ(vti["dimensions"][1], 2);
+    for (const char* a : {"cell:velocity", "cell:packing_fraction", "cell:pressure", "cell:pressure_kinetic"})
+      EXPECT_TRUE(vti["arrays"].contains(a)) << a << " " << vti.dump();
+    EXPECT_EQ(vti["arrays"]["cell:velocity"]["components"], 3);
+    EXPECT_GT(vti["arrays"]["cell:packing_fraction"]["max"].get<double>(), 0.3);
+    EXPECT_LT(vti["arrays"]["cell:packing_fraction"]["max"].get<double>(), 0.9);
+    EXPECT_NE(vti["provenance"]["command_line"].get<std::string>().find("--resume"), std::string::npos);
+    EXPECT_NEAR(vti["time"].get<double>(), 0.37, 1e-9);
+    const auto& cellv = j[(b / "cell.vtp").string()];
+    EXPECT_EQ(cellv["lines"], 12);
+    EXPECT_EQ(cellv["polys"], 2);
+    const auto& snap = j[(b / "snapshots" / "snap_000003.vtp").string()];
+    EXPECT_EQ(snap["points"], snap["arrays"]["point:radius"]["tuples"]);
+    EXPECT_EQ(snap["arrays"]["point:velocity"]["components"], 3);
+    EXPECT_NEAR(snap["time"].get<double>(), 0.3, 1e-12);
+    const auto& pvd = j[(b / "run.pvd").string()]["datasets"];
+    ASSERT_EQ(pvd.size(), 2u * 4u + 2u);  // 4 snapshots x (particles, walls), cell, field
+    EXPECT_EQ(pvd.back()["file"], "field_xz.vti");
+    EXPECT_EQ(pvd.back()["part"], "2");
+  }
   fs::remove_all(d);
 }

@@ -108,6 +108,32 @@ TEST_F(StatsCli, SkipUntilDropsEarlyRows) {
   EXPECT_EQ(j.at("rows_skipped").get<int>(), 28);
 }
 
+// --running: growing windows ending at the whole-series estimate, each with
+// the time of its last row; --halves: the first and second halves, here a
+// step of 10 between them: not steady.
+TEST_F(StatsCli, RunningWindowsAndHalves) {
+  const auto f = write("sine.csv", sine_csv());
+  const StatsRun r = run(f + " --column signal --running 4 --halves");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("running").size(), 4u);
+  EXPECT_EQ(j["running"][0]["n"].get<int>(), 10);
+  EXPECT_NEAR(j["running"][0]["time"].get<double>(), 0.9, 1e-12);
+  EXPECT_EQ(j["running"][3]["n"].get<int>(), 40);
+  EXPECT_DOUBLE_EQ(j["running"][3]["sem"].get<double>(), j["sem"].get<double>());
+  EXPECT_DOUBLE_EQ(j["running"][3]["mean"].get<double>(), j["mean"].get<double>());
+  EXPECT_EQ(j["halves"]["first"]["n"].get<int>(), 20);
+  std::string s = "t,x\n";
+  for (int k = 0; k < 40; ++k)
+    s += std::to_string(0.1 * k) + "," + std::to_string(std::sin(0.3 * k) + (k >= 20 ? 10 : 0)) + "\n";
+  const auto step = nlohmann::json::parse(run(write("step.csv", s) + " --column x --halves").out);
+  EXPECT_FALSE(step["halves"]["agree"].get<bool>());
+  EXPECT_NEAR(step["halves"]["difference"].get<double>(), 10.0, 1.0);
+  const StatsRun few = run(write("few.csv", "t,x\n0,1\n1,2\n2,3\n") + " --column x --halves");
+  EXPECT_EQ(few.code, 2);
+  EXPECT_NE(few.err.find("--halves"), std::string::npos) << few.err;
+}
+
 TEST_F(StatsCli, ReadsLiggghtsThermoLog) {
   std::string s =
       "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\n"

@@ -3,6 +3,8 @@
 // a full sweep, failures (exit 1), --gather-only, the default runner being
 // the binary itself, and a real kill-and-restart of the sweep process.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -218,6 +220,18 @@ values = [0, 1]
   EXPECT_HAS(fits[1], ",2,,,,,,,,,,,");
   EXPECT_HAS(fits[1], "fewer than 3 points for the parabola; fewer than 2 points for the line");
   EXPECT_TRUE(fs::exists(dir / "o" / "fits.units.json"));
+  // Provenance beside the table, not in its columns: the gathering build and
+  // each case's summary.json provenance, by name.
+  EXPECT_EQ(rows[0].find("provenance"), std::string::npos) << rows[0];
+  std::ifstream pf(dir / "o" / "results.provenance.json");
+  const auto prov = nlohmann::json::parse(pf);
+  EXPECT_EQ(prov["gathered_by"]["version"], GRANLIFT_VERSION);
+  EXPECT_HAS(prov["gathered_by"]["command_line"].get<std::string>(), " sweep ");
+  ASSERT_EQ(prov["cases"].size(), 2u);
+  for (const auto& [name, p] : prov["cases"].items()) {
+    EXPECT_EQ(p["git_commit"], prov["gathered_by"]["git_commit"]) << name;
+    EXPECT_HAS(p["command_line"].get<std::string>(), " run ");
+  }
 }
 
 TEST(SweepCli, KillTheSweepThenRestartIt) {
