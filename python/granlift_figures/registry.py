@@ -5,10 +5,13 @@ A figure function takes a ``Context`` and returns nothing; it calls
 for remarks that go into the report, and raises ``Skip(reason)`` when the
 study has no data for it. Register it with ``@figure(name, title)``.
 """
+import json
 import os
 from collections import OrderedDict
 
 import matplotlib.pyplot as plt
+
+from .provenance import figure_metadata
 
 REGISTRY = OrderedDict()
 
@@ -40,6 +43,16 @@ class Context:
         self.written = []
         self.notes = []
 
+    def _provenance(self):
+        """The study's results.provenance.json (the builds behind its
+        numbers), or None when the study predates it."""
+        path = os.path.join(self.study.dir, "results.provenance.json")
+        try:
+            with open(path, encoding="utf-8") as f:
+                return {"results": json.load(f)}
+        except (OSError, ValueError):
+            return {"results": None}
+
     def note(self, text):
         self.notes.append(text)
 
@@ -47,7 +60,9 @@ class Context:
         os.makedirs(self.outdir, exist_ok=True)
         for ext in self.formats:
             path = os.path.join(self.outdir, "%s.%s" % (stem, ext))
-            fig.savefig(path, format=ext, bbox_inches="tight", pad_inches=0.02)
+            fig.savefig(path, format=ext, bbox_inches="tight", pad_inches=0.02,
+                        metadata=figure_metadata(ext, "granlift figures %s" % stem,
+                                                 self.study.dir, self._provenance()))
             self.written.append(path)
         plt.close(fig)
 

@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt
 
 from . import style
 from .data import DataError
+from .provenance import figure_metadata, label as _label
 from .run_data import Run
 
 FORMATS = ("png", "pdf", "svg")
@@ -221,12 +222,6 @@ def verdict(run):
     return line
 
 
-def _label(p):
-    c = p.get("git_commit", "unknown")
-    dirty = ", dirty" if p.get("git_dirty") else ""
-    return "granlift %s (%s%s)" % (p.get("version", "?"), c[:12], dirty)
-
-
 def provenance_line(run, prov_fig):
     runs = run.provenance()
     ran = "; ".join("%s on %s, %s" % (_label(p), p.get("host", "?"), p.get("date", "?"))
@@ -235,15 +230,8 @@ def provenance_line(run, prov_fig):
 
 
 def metadata(run, prov_fig, fmt):
-    prov = json.dumps({"run": run.provenance(), "figure": prov_fig}, sort_keys=True)
-    name = "granlift plot %s" % run.dir
-    if fmt == "png":
-        return {"Title": name, "Software": _label(prov_fig), "Source": run.dir,
-                "Description": prov}
-    if fmt == "pdf":
-        return {"Title": name, "Creator": _label(prov_fig), "Subject": prov,
-                "Keywords": " ".join(p.get("git_commit", "") for p in run.provenance())}
-    return {"Title": name, "Description": prov}
+    return figure_metadata(fmt, "granlift plot %s" % run.dir, run.dir,
+                           {"run": run.provenance(), "figure": prov_fig}, _label(prov_fig))
 
 
 class _Parser(argparse.ArgumentParser):

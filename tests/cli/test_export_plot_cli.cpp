@@ -1,7 +1,7 @@
 // A run's outputs that other tools read, end to end on a tiny cell:
 // --version and provenance, LAMMPS dumps, `granlift export` (run by LAMMPS
 // and LIGGGHTS when installed) and `granlift plot` on a finished, an
-// unfinished (killed) and a resumed run.
+// unfinished (killed) and a resumed run; `granlift info`'s timed stretch.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -188,5 +188,26 @@ TEST(PlotCli, FinishedUnfinishedAndResumedRuns) {
   const auto bad = capture(bin() + " plot " + q(d / "nowhere"));
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.out.find("nowhere"), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}
+
+TEST(InfoCli, TimesACompactedShearedBedAndSaysWhat) {
+  const auto d = test_support::scratch("info");
+  std::ofstream(d / "case.toml") << test_support::tiny_case_toml();
+  const auto r = capture(bin() + " info " + q(d / "case.toml") + " --timing-steps 200");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // Warmed up (untimed) until the bed holds 3 touching contacts per particle.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("timed +200 steps, t = ([0-9.]+) to ([0-9.]+) s \\(phase [123]"))) << r.out;
+  EXPECT_GT(std::stod(m[1]), 0.0);
+  EXPECT_NEAR(std::stod(m[2]) - std::stod(m[1]), 200 * 1e-5, 1e-9);
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("; ([0-9.]+) -> ([0-9.]+) touching contacts per particle \\(compacted\\)")))
+      << r.out;
+  EXPECT_GE(std::stod(m[1]), 3.0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("estimated run time (\\d+h )?(\\d+m )?\\d+s \\(")))
+      << r.out;
+  // A bed not warmed up is said to be so.
+  const auto cold = capture(bin() + " info " + q(d / "case.toml") + " --timing-steps 10 --warmup-steps 0");
+  EXPECT_NE(cold.out.find("not yet compacted"), std::string::npos) << cold.out;
   fs::remove_all(d);
 }
