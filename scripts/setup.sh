@@ -4,7 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev zlib1g-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
-      python3-matplotlib openmpi-bin libopenmpi-dev)
+      python3-matplotlib openmpi-bin libopenmpi-dev
+      python3-vtk9 lammps liggghts)
 # The one-node Slurm test (GRANLIFT_SLURM_TEST=1, docs/cluster.md) needs Slurm and munge.
 if [ "${GRANLIFT_SLURM_TEST:-0}" = 1 ]; then pkgs+=(slurm-wlm munge); fi
 missing=()
