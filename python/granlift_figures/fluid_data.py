@@ -1,9 +1,9 @@
 """Reading the fluid-analogue outputs of ``granlift fluid ... --out DIR/fluid``
 (docs/fluid.md) for the microstructure figures.
 
-``DIR/fluid/fluid.csv``               one row per slip, with Re_i and C_D; its
-                                      ``#`` line carries d, rho, rho_f, eta, a,
-                                      gamma0, P0, wall, grid
+``DIR/fluid/fluid.csv``               one row per slip, with Re_i and C_D, and
+                                      the columns d, rho, rho_f, eta, a, gamma0,
+                                      P0, wall, grid (the same on every row)
 ``DIR/fluid/fluid_surface_<u>.csv``   surface map, columns of surface.csv
                                       (theta from +y, phi from +z towards +x;
                                       pressure absolute, P0 included)
@@ -21,7 +21,6 @@ arrangement on grids and lines.
 import glob
 import math
 import os
-import re
 
 import numpy as np
 
@@ -32,7 +31,9 @@ SURFACE_COLUMNS = ["theta", "phi", "nx", "ny", "nz", "area", "pressure", "shear_
 FIELD_COLUMNS = ["x", "z", "u", "w", "p"]
 PATHLINE_COLUMNS = ["line", "t", "x", "z"]
 
-_META = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)=([^\s,;]+)")
+# fluid.csv's columns that are the analogue's parameters, not per slip.
+PARAMETER_COLUMNS = ("d", "rho", "rho_f", "eta", "a", "gamma0", "P0", "wall", "grid",
+                     "grid_size", "far_field", "outer_radius", "outer_condition")
 
 HOW = "granlift fluid CASE --slip LIST --out DIR/fluid writes them"
 
@@ -61,12 +62,9 @@ class FluidSet:
         self.table = None
         self.path = os.path.join(directory, "fluid.csv")
         if os.path.isfile(self.path):
-            with open(self.path, encoding="utf-8") as f:
-                for line in f:
-                    if line.lstrip().startswith("#"):
-                        for k, v in _META.findall(line):
-                            self.meta[k] = v
             header, raw = read_csv(self.path)
+            if raw:
+                self.meta = {k: raw[0][k].strip() for k in PARAMETER_COLUMNS if k in header}
             if "slip_velocity" in header:
                 self.table = {c: np.array([to_float(r[c]) for r in raw]) for c in header}
         self.wall = self.meta.get("wall", "no-slip")
@@ -75,11 +73,11 @@ class FluidSet:
         self.pathline_paths = self._files("fluid_pathlines_")
 
     def _num(self, key, what):
-        """The value of ``key=`` in fluid.csv's ``#`` line; DataError when
+        """The value of fluid.csv's parameter column ``key``; DataError when
         the file does not say (granlift fluid writes it)."""
         v = to_float(self.meta.get(key))
         if not (math.isfinite(v) and v > 0):
-            raise DataError("%s: its '#' line has no %s=%s (%s; rerun it)"
+            raise DataError("%s: no column %s (%s; %s; rerun it)"
                             % (self.path, key, what, HOW))
         return v
 

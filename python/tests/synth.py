@@ -259,12 +259,14 @@ FLUID_COLUMNS = ("slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemi
                  "lift_positive_pressure")
 
 
-def fluid_units_line(d=D, a=0.0075, g=5.0, P0=1000.0, eta=77.72):
-    """The '#' line under fluid.csv's header, with the keys granlift fluid
-    writes (d, rho, rho_f, eta, a, gamma0, P0, wall, grid)."""
-    return ("# m/s,-,N,N,N m,N,N,-,- | granlift fluid synth: d=%g m rho=%g kg/m3 "
-            "rho_f=%g kg/m3 eta=%g Pa s a=%g m gamma0=%g 1/s P0=%g Pa wall=no-slip "
-            "grid=coarse (54x8x32) far_field=limited outer_radius=200a outer_condition=zero\n"
+FLUID_PARAMETERS = ("d,rho,rho_f,eta,a,gamma0,P0,wall,grid,grid_size,far_field,outer_radius,"
+                    "outer_condition")
+
+
+def fluid_parameter_cells(d=D, a=0.0075, g=5.0, P0=1000.0, eta=77.72):
+    """fluid.csv's parameter cells as granlift fluid writes them on every row
+    (d, rho, rho_f, eta, a, gamma0, P0, wall, grid, ...)."""
+    return ("%g,%g,%g,%g,%g,%g,%g,no-slip,coarse,54x8x32,limited,200,zero"
             % (d, RHO, 0.58 * RHO, eta, a, g, P0))
 
 
@@ -277,8 +279,8 @@ def write_fluid(outdir, drag_law=True):
     os.makedirs(d, exist_ok=True)
     eta, a, g = 77.72, 0.0075, 5.0
     with open(os.path.join(d, "fluid.csv"), "w") as f:
-        f.write(FLUID_COLUMNS + ("," + ",".join(FLUID_DRAG_LAW) if drag_law else "") + "\n")
-        f.write(fluid_units_line(a=a, g=g, eta=eta))
+        f.write(FLUID_COLUMNS + ("," + ",".join(FLUID_DRAG_LAW) if drag_law else "")
+                + "," + FLUID_PARAMETERS + "\n")
         for u in (0.0, 0.05, 0.1, 0.2, 0.3, 0.5):
             lift = -0.26 * u / (1 + 1.3 * u)
             lh = math.pi * eta * g * a * a
@@ -290,14 +292,14 @@ def write_fluid(outdir, drag_law=True):
                 re = RHO * 2 * a * u / eta
                 cd = 8 * abs(drag) / (RHO * math.pi * (2 * a * u) ** 2) if u else float("nan")
                 f.write(",%g,%g" % (re, cd))
-            f.write("\n")
+            f.write("," + fluid_parameter_cells(a=a, g=g, eta=eta) + "\n")
 
 
 def write_fluid_pathlines(fluid_dir, u, lines):
     """fluid/fluid_pathlines_<u>.csv as granlift fluid writes it (header,
-    units line, line,t,x,z rows): ``lines`` is a list of (t, x, z) point lists."""
+    then line,t,x,z rows): ``lines`` is a list of (t, x, z) point lists."""
     with open(os.path.join(fluid_dir, "fluid_pathlines_%g.csv" % u), "w") as f:
-        f.write("line,t,x,z\n# -,s,m,m | pathlines of the y = 0 plane velocity (synthetic)\n")
+        f.write("line,t,x,z\n")
         for k, pts in enumerate(lines):
             for t, x, z in pts:
                 f.write("%d,%.6g,%.9g,%.9g\n" % (k, t, x, z))

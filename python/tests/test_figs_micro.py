@@ -52,7 +52,7 @@ def write_case(root, name, us, rotation="none", omega=0.0, R=2.0, d=0.005):
                 f.write(",".join("%.8g" % v for v in (th, ph, nx, ny, nz, 4 * math.pi * a * a / (nt * nph),
                                                       P, 0, 0, tz, -P * nz, tz, -P * nz + tz)) + "\n")
     with open(os.path.join(c, "field_xz.csv"), "w") as f:
-        f.write("x,z,u,w,packing_fraction,pressure,samples\n# m,m,m/s,m/s,-,Pa,-\n")
+        f.write("x,z,u,w,packing_fraction,pressure,samples\n")
         for iz in range(-24, 24):
             for ix in range(-12, 12):
                 x, z = (ix + 0.5) * d / 2, (iz + 0.5) * d / 2
@@ -85,7 +85,7 @@ def fluid_lines(u, a=0.0075, g=5.0):
 
 def write_fluid(root, slips=(0.0, 0.1, 0.5), nt=8, nph=16, table=True):
     """DIR/fluid as granlift fluid writes it (docs/fluid.md): fluid.csv with
-    its units line, fluid_surface_<u>.csv on uniform-theta cells of the full
+    its parameter columns, fluid_surface_<u>.csv on uniform-theta cells of the full
     sphere, fluid_field_<u>.csv on a regular y = 0 grid (|x|, |z| <= 10a,
     points inside the sphere left out) and fluid_pathlines_<u>.csv
     (fluid_lines). R = 3 (a = 7.5 mm, d = 5 mm)."""
@@ -128,10 +128,10 @@ def write_fluid(root, slips=(0.0, 0.1, 0.5), nt=8, nph=16, table=True):
         synth.write_fluid_pathlines(d, u, fluid_lines(u, a, g))
     if table:
         with open(os.path.join(d, "fluid.csv"), "w") as f:
-            f.write(synth.FLUID_COLUMNS + "\n")
-            f.write(synth.fluid_units_line(d=dd, a=a, g=g, P0=P0, eta=77.65))
+            f.write(synth.FLUID_COLUMNS + "," + synth.FLUID_PARAMETERS + "\n")
+            params = synth.fluid_parameter_cells(d=dd, a=a, g=g, P0=P0, eta=77.65)
             for r in rows:
-                f.write(",".join("%.10g" % v for v in r) + "\n")
+                f.write(",".join("%.10g" % v for v in r) + "," + params + "\n")
 
 
 def write_vtp(path, a, d):
@@ -310,7 +310,7 @@ class FluidFigures(unittest.TestCase):
             lines = f.read().splitlines()
         head = lines[0].split(",")
         k = head.index("lift_positive_pressure")
-        for i, v in ((2, "0.0123"), (3, "-4.56")):
+        for i, v in ((1, "0.0123"), (2, "-4.56")):
             row = lines[i].split(",")
             row[k] = v
             lines[i] = ",".join(row)
@@ -412,19 +412,21 @@ class FluidFigures(unittest.TestCase):
         self.assertEqual(n_drawn, len(drawn) - len(fluid_lines(0.1)))
 
     def test_fluid_set_needs_the_files_parameters(self):
-        """a, d and gamma0 are fluid.csv's ('#' line), never defaults: a file
-        without them is named when they are needed."""
+        """a, d and gamma0 are fluid.csv's (parameter columns), never
+        defaults: a file without them is named when they are needed."""
         from granlift_figures.data import DataError
         from granlift_figures.fluid_data import FluidSet
         write_fluid(self.tmp, slips=(0.0, 0.1))
         path = os.path.join(self.tmp, "fluid", "fluid.csv")
         with open(path) as f:
             text = f.read()
+        head, rows = text.split("\n", 1)
+        self.assertIn(",d,", head)
         with open(path, "w") as f:
-            f.write(text.replace(" d=0.005 m", " d_i=0.015 m").replace("a=0.0075", "a=0.006"))
+            f.write(head.replace(",d,", ",d_i,") + "\n" + rows.replace(",0.0075,", ",0.006,"))
         fl = FluidSet(os.path.join(self.tmp, "fluid"))
         self.assertAlmostEqual(fl.a, 0.006)
-        with self.assertRaisesRegex(DataError, r"fluid\.csv: its '#' line has no d=bed diameter"):
+        with self.assertRaisesRegex(DataError, r"fluid\.csv: no column d \(bed diameter"):
             fl.size_ratio
 
 if __name__ == "__main__":

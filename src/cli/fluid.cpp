@@ -5,9 +5,10 @@
 // Newtonian analogue of a case (paper Sec. 3.4): d_i = R d, I = gamma0 d /
 // sqrt(P0/rho), eta = mu(I) P0 / gamma0, rho_f = rho phi.
 // Writes DIR/fluid.csv (one row per slip: forces, modified lifts, Re_i and
-// C_D), DIR/fluid_surface_<u>.csv, DIR/fluid_field_<u>.csv (y = 0 plane) and
+// C_D, the analogue's parameters), DIR/fluid_surface_<u>.csv, DIR/fluid_field_<u>.csv (y = 0 plane) and
 // DIR/fluid_pathlines_<u>.csv (pathlines of that plane, integrated and
-// seeded as the granular ones, measure/pathlines.hpp). Progress on stderr.
+// seeded as the granular ones, measure/pathlines.hpp), each with its
+// NAME.units.json (io/csv_table.hpp). Progress on stderr.
 // Exit 2 for a bad command line or case (the message names the flag or key).
 #ifdef GRANLIFT_HAVE_FLUID  // built only with the fluid part (GRANLIFT_FLUID)
 #include <algorithm>
@@ -31,6 +32,7 @@
 #include "fluid/fluid.hpp"
 #include "fluid/post_processing.hpp"
 #include "io/case.hpp"
+#include "io/csv_table.hpp"
 #include "measure/pathlines.hpp"
 #include "theory/fluid_lift.hpp"
 #include "theory/granular_scaling.hpp"
@@ -149,27 +151,29 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
       throw std::runtime_error(fmt::format("estimated memory {:.2f} GB exceeds --memory-limit {:.2f} GB",
                                            est.memory_bytes / 1e9, opt->memory_limit_gb));
 
-    std::ofstream csv(opt->out + "/fluid.csv");
-    if (!csv) throw std::runtime_error("cannot write " + opt->out + "/fluid.csv");
-    // Header first; the units and the analogue's parameters on the '#' line
-    // after it (key=value, read by python/granlift_figures/fluid_data.py).
-    csv << "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,"
-           "lift_positive_pressure,reynolds,drag_coefficient\n";
-    csv << fmt::format(
-        "# m/s,-,N,N,N m,N,N,-,- | granlift fluid {}: slip_scaled = u_s/(gamma0 (d_i+d)); lift/drag "
-        "along +z/+x; reynolds = rho d_i u_s/eta and drag_coefficient = 8|F_D|/(rho pi d_i^2 u_s^2) "
-        "with the grains' rho (paper Sec. 3.2, as results.csv drag_law.*); d={:.10g} m rho={:.10g} "
-        "kg/m3 rho_f={:.10g} kg/m3 eta={:.10g} Pa s a={:.10g} m gamma0={:.10g} 1/s P0={:.10g} Pa "
-        "wall={} grid={} ({}x{}x{}) far_field={} outer_radius={:g}a outer_condition={}\n",
-        opt->case_path, d, rho, f.density, f.viscosity, f.radius, gamma0, P0, opt->wall,
-        explicit_grid ? "explicit" : opt->grid, est.grid.n_r, est.grid.n_theta, est.grid.n_phi, opt->far_field,
-        opt->outer_radius, opt->outer_condition);
-    // Pathlines with the fig-9 seeding of the granular ones (measure::fig9_seeding),
-    // on the edges of the sampled window |x| <= field_half_width a.
-    const auto pathline_description = fmt::format(
-        "pathlines of the y = 0 plane velocity relative to the intruder (RK4, bilinear between "
-        "the fluid_field points); t from the seed; seeds on the inflow edge x = -+{:g} m",
-        base.field_half_width * f.radius);
+    // One row per slip: slip_scaled = u_s/(gamma0 (d_i+d)); lift/drag along
+    // +z/+x; reynolds = rho d_i u_s/eta and drag_coefficient = 8|F_D|/(rho
+    // pi d_i^2 u_s^2) with the grains' rho (paper Sec. 3.2, as results.csv
+    // drag_law.*); then the analogue's parameters and the solver's settings,
+    // the same on every row (read by the report and fluid_data.py).
+    // outer_radius is in units of a.
+    static constexpr io::CsvColumn kColumns[] = {
+        {"slip_velocity", "m/s"}, {"slip_scaled", "1"}, {"lift", "N"}, {"drag", "N"},
+        {"torque_y", "N m"}, {"lift_leading_hemisphere", "N"}, {"lift_positive_pressure", "N"},
+        {"reynolds", "1"}, {"drag_coefficient", "1"}, {"d", "m"}, {"rho", "kg/m3"},
+        {"rho_f", "kg/m3"}, {"eta", "Pa s"}, {"a", "m"}, {"gamma0", "1/s"}, {"P0", "Pa"},
+        {"wall", ""}, {"grid", ""}, {"grid_size", ""}, {"far_field", ""}, {"outer_radius", "1"},
+        {"outer_condition", ""}};
+    const std::string csv_path = opt->out + "/fluid.csv";
+    io::write_units_sidecar(csv_path, kColumns);
+    std::ofstream csv(csv_path);
+    if (!csv) throw std::runtime_error("cannot write " + csv_path);
+    csv << io::csv_header(kColumns) << '\n';
+    const std::string parameters = fmt::format(
+        "{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{}x{}x{},{},{:g},{}", d, rho,
+        f.density, f.viscosity, f.radius, gamma0, P0, opt->wall, explicit_grid ? "explicit" : opt->grid,
+        est.grid.n_r, est.grid.n_theta, est.grid.n_phi, opt->far_field, opt->outer_radius,
+        opt->outer_condition);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t q = 0; q < slips.size(); ++q) {
       fluid::Problem p = base;
@@ -186,19 +190,23 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
       const double reynolds = theory::intruder_reynolds(rho, di, slips[q], f.viscosity);
       const double drag_coefficient =
           slips[q] != 0 ? theory::drag_coefficient(r.drag, rho, di, slips[q]) : NAN;
-      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n",
+      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n",
                          slips[q], slips[q] / uscale, r.lift, r.drag, r.torque_y,
-                         r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient);
+                         r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient,
+                         parameters);
       csv.flush();
       const std::string tag = slip_tag(slips[q]);
       fluid::write_surface_csv(opt->out + "/fluid_surface_" + tag + ".csv", r.surface);
       fluid::write_field_csv(opt->out + "/fluid_field_" + tag + ".csv", r.field);
+      // Pathlines of the y = 0 plane velocity relative to the intruder (RK4,
+      // bilinear between the fluid_field points) with the fig-9 seeding of
+      // the granular ones (measure::fig9_seeding), on the inflow edge of the
+      // sampled window |x| <= field_half_width a.
       const fluid::PlaneFieldVelocity plane(r.field, f.radius);
       measure::write_pathlines(
           opt->out + "/fluid_pathlines_" + tag + ".csv",
           measure::integrate_pathlines(plane, {plane.x_min(), plane.x_max(), false},
-                                       measure::fig9_seeding(di, d, slips[q], gamma0)),
-          pathline_description);
+                                       measure::fig9_seeding(di, d, slips[q], gamma0)));
     }
     ctx.exit_code = 0;
   });

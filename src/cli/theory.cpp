@@ -9,7 +9,9 @@
 //   lift_leading_hemisphere   Stokes traction on the leading half only (N)
 //   lift_positive_pressure    Stokes (P>0, tau=0) modification (N)
 //   drag_stokes        -6 pi eta a u_s (N)
-// Exit 2 for a bad command line or case (the message names the flag/key).
+// The header is the first line of stdout; the analogue's parameters are
+// printed on stderr. Exit 2 for a bad command line or case (the message
+// names the flag/key).
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -81,8 +83,10 @@ void add_theory_command(CLI::App& app, CommandContext& ctx) {
         theory::granular_fluid_analogue(d, di, rho, P0, gamma0, opt->packing_fraction);
     const double uscale = theory::slip_velocity_scale(gamma0, di, d);
 
-    std::cout << fmt::format(
-        "# granlift theory {}: SI units (slip_velocity m/s; lifts +z and drag +x in N; "
+    // stdout is the CSV alone (header first); what the analogue is goes to
+    // stderr.
+    std::cerr << fmt::format(
+        "granlift theory {}: SI units (slip_velocity m/s; lifts +z and drag +x in N; "
         "slip_scaled = u_s/(gamma0 (d_i+d))); fluid analogue rho_f={:.10g} kg/m3 (phi={:.10g}), "
         "eta={:.10g} Pa s (mu(I)={:.10g}, I={:.10g}), nu={:.10g} m2/s, a={:.10g} m, "
         "gamma0={:.10g} 1/s, P0={:.10g} Pa, d={:.10g} m, d_i={:.10g} m\n",

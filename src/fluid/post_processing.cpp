@@ -9,6 +9,9 @@
 #include <numbers>
 #include <string>
 
+#include "io/csv_table.hpp"
+#include "measure/surface_columns.hpp"
+
 namespace granlift::fluid {
 namespace {
 
@@ -342,7 +345,8 @@ void write_surface_csv(const std::string& path, const std::vector<SurfaceCell>& 
   std::ofstream f(path);
   if (!f) throw FluidError("fluid: cannot write " + path);
   f.precision(10);
-  f << "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z\n";
+  io::write_units_sidecar(path, measure::kSurfaceColumns);
+  f << io::csv_header(measure::kSurfaceColumns) << '\n';
   for (const auto& c : s)
     f << c.theta << ',' << c.phi << ',' << c.nx << ',' << c.ny << ',' << c.nz << ',' << c.area << ','
       << c.pressure << ',' << c.shear_x << ',' << c.shear_y << ',' << c.shear_z << ',' << c.P_z << ','
@@ -353,7 +357,11 @@ void write_field_csv(const std::string& path, const std::vector<FieldPoint>& fpt
   std::ofstream f(path);
   if (!f) throw FluidError("fluid: cannot write " + path);
   f.precision(10);
-  f << "x,z,u,w,p\n";
+  // Total velocity in the intruder frame, absolute pressure (P0 included).
+  static constexpr io::CsvColumn kColumns[] = {
+      {"x", "m"}, {"z", "m"}, {"u", "m/s"}, {"w", "m/s"}, {"p", "Pa"}};
+  io::write_units_sidecar(path, kColumns);
+  f << io::csv_header(kColumns) << '\n';
   for (const auto& q : fpts) f << q.x << ',' << q.z << ',' << q.u << ',' << q.w << ',' << q.p << '\n';
 }
 

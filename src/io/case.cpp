@@ -603,6 +603,12 @@ std::vector<std::string> case_keys() {
   return out;
 }
 
+std::string case_key_comment(const std::string& key) {
+  for (const auto& k : keys())
+    if (k.full() == key) return std::string(k.comment);
+  return {};
+}
+
 nlohmann::json case_to_json(const CaseSpec& c) {
   // The resolved view: slip_velocity always (m/s), slip_velocity_scaled too
   // when the case was given in scaled form.

@@ -118,6 +118,9 @@ nlohmann::json case_to_json(const CaseSpec& c);
 std::string case_to_toml(const CaseSpec& c);
 // Every key of the layout as "section.key", in file order.
 std::vector<std::string> case_keys();
+// The comment of a "section.key" (its unit first, e.g. "m, mean bed particle
+// diameter d"), as in case_to_toml; "" for an unknown key.
+std::string case_key_comment(const std::string& key);
 // The inverse of case_to_json (the same checks and messages as a file; when
 // both slip forms are present, slip_velocity_scaled is the one used).
 CaseSpec case_from_json(const nlohmann::json& j, const std::string& source = "json");

@@ -11,6 +11,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/pair_forces.hpp"
+#include "io/csv_table.hpp"
 #include "io/atomic_file.hpp"
 
 namespace granlift::measure {
@@ -174,16 +175,20 @@ std::vector<PathPoint> FlowField::pathlines(double spacing, double z_max, double
                              {spacing, z_max, t_max, dt});
 }
 
+// The columns of field_xz.csv: x and z relative to the intruder centre; u, w
+// mass-weighted relative to the intruder; packing fraction from sphere-bin
+// intersection volumes; pressure = -tr(sigma)/3 of the contact virial
+// stress; pressure_kinetic = (1/3V) sum m |v - <v>|^2 about the bin's mean
+// velocity (docs/microstructure.md).
+constexpr io::CsvColumn kFieldColumns[] = {
+    {"x", "m"}, {"z", "m"}, {"u", "m/s"}, {"w", "m/s"}, {"packing_fraction", "1"},
+    {"pressure", "Pa"}, {"samples", "1"}, {"pressure_kinetic", "Pa"},
+};
+
 void FlowField::write_csv(const std::string& path) const {
+  io::write_units_sidecar(path, kFieldColumns);
   io::write_file_atomically(path, [&](std::ostream& f) {
-    f << "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic\n";
-    f << fmt::sprintf(
-        "# m,m,m/s,m/s,-,Pa,-,Pa | x and z relative to the intruder centre; u, w "
-        "mass-weighted relative to the intruder; slab |y - y_i| <= %.6g m; bins %.6g x "
-        "%.6g m; %llu samples; packing fraction from sphere-bin intersection volumes; "
-        "pressure = -tr(sigma)/3 of the contact virial stress; pressure_kinetic = "
-        "(1/3V) sum m |v - <v>|^2 about the bin's mean velocity\n",
-        s_.slab_half_width, dx_, dz_, static_cast<unsigned long long>(samples_));
+    f << io::csv_header(kFieldColumns) << '\n';
     for (const auto& b : bins())
       f << fmt::sprintf("%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g\n", b.x, b.z, b.u, b.w,
                         b.packing_fraction, b.pressure, static_cast<unsigned long long>(b.samples),
@@ -192,9 +197,9 @@ void FlowField::write_csv(const std::string& path) const {
 }
 
 void FlowField::write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
-  measure::write_pathlines(path, lines,
-                           "pathlines of the mean xz velocity relative to the intruder (RK4, "
-                           "bilinear in the bins); t from the seed");
+  // Pathlines of the mean xz velocity relative to the intruder (RK4,
+  // bilinear in the bins); t from the seed.
+  measure::write_pathlines(path, lines);
 }
 
 std::string FlowField::serialize() const {

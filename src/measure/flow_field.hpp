@@ -82,7 +82,7 @@ class FlowField {
   // line (the fields of PathlineSeeding); none before the first sample.
   std::vector<PathPoint> pathlines(double spacing, double z_max, double t_max, double dt) const;
 
-  // DIR/field_xz.csv and DIR/pathlines.csv (units line after the header).
+  // DIR/field_xz.csv and DIR/pathlines.csv, each with its units sidecar.
   void write_csv(const std::string& path) const;
   static void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines);
 

@@ -60,10 +60,10 @@ std::vector<PathPoint> integrate_pathlines(const PlaneVelocity& velocity, const 
   return out;
 }
 
-void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines,
-                     const std::string& description) {
+void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
+  io::write_units_sidecar(path, kPathlineColumns);
   io::write_file_atomically(path, [&](std::ostream& f) {
-    f << "line,t,x,z\n# -,s,m,m | " << description << "\n";
+    f << io::csv_header(kPathlineColumns) << '\n';
     for (const auto& q : lines) f << fmt::sprintf("%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
   });
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "io/csv_table.hpp"
+
 namespace granlift::measure {
 
 struct PathPoint {
@@ -51,9 +53,12 @@ struct PathlineWindow {
 std::vector<PathPoint> integrate_pathlines(const PlaneVelocity& velocity, const PathlineWindow& window,
                                            const PathlineSeeding& seeding);
 
-// PATH: "line,t,x,z", then a '#' units line ending in `description`, then
-// one row per point. Written atomically (io::write_file_atomically).
-void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines,
-                     const std::string& description);
+// The columns of a pathlines CSV: the line's number, the time from its seed
+// and the point relative to the intruder centre.
+inline constexpr io::CsvColumn kPathlineColumns[] = {{"line", "1"}, {"t", "s"}, {"x", "m"}, {"z", "m"}};
+
+// PATH ("line,t,x,z", one row per point) and its units sidecar, written
+// atomically (io::write_file_atomically).
+void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines);
 
 }  // namespace granlift::measure

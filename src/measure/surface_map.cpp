@@ -11,6 +11,8 @@
 #include <fmt/printf.h>
 
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
+#include "measure/surface_columns.hpp"
 #include "io/vtk.hpp"
 
 namespace granlift::measure {
@@ -118,15 +120,9 @@ std::vector<SurfaceBin> SurfaceMap::bins() const {
 }
 
 void SurfaceMap::write_csv(const std::string& path) const {
+  io::write_units_sidecar(path, kSurfaceColumns);
   io::write_file_atomically(path, [&](std::ostream& f) {
-    // Header exactly as fluid_surface_<u>.csv; the units line follows, as in
-    // timeseries.csv (readers skip '#' lines).
-    f << "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z\n";
-    f << fmt::sprintf(
-        "# rad (polar from +y),rad (azimuth from +z towards +x),-,-,-,m2,Pa (compressive "
-        "> 0),Pa,Pa,Pa,Pa,Pa,Pa | time average over %llu steps of the measure phase; "
-        "n_theta = %d, n_phi = %d equal-area bins; intruder radius %.9g m\n",
-        static_cast<unsigned long long>(samples_), grid_.n_theta, grid_.n_phi, radius_);
+    f << io::csv_header(kSurfaceColumns) << '\n';
     for (const auto& s : bins())
       f << fmt::sprintf(
           "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",

@@ -82,7 +82,8 @@ class SurfaceMap {
   // Mean contact force on the intruder: sum of all added forces / samples, N.
   std::array<double, 3> mean_force() const;
 
-  // DIR/surface.csv: the columns of fluid_surface_<u>.csv, then a units line.
+  // DIR/surface.csv and surface.units.json: the columns of
+  // fluid_surface_<u>.csv (measure/surface_columns.hpp).
   void write_csv(const std::string& path) const;
   // DIR/surface.vtp: the bins as polygons on the sphere (intruder frame,
   // m), cell data P, shear vector, P_z, tau_z, sigma_z, area, contacts.

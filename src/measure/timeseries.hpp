@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "io/csv_table.hpp"
+
 namespace granlift::measure {
 
 struct Sample {
@@ -19,18 +21,28 @@ struct Sample {
   double packing_fraction = 0;     // bulk, away from walls and intruder
 };
 
-inline const char* timeseries_header() {
-  return "time,phase,intruder_fx,intruder_fy,intruder_fz,intruder_ty,intruder_z,intruder_wy,"
-         "wall_pressure_top,wall_pressure_bottom,wall_z_top,wall_z_bottom,wall_shear_stress,"
-         "packing_fraction";
-}
-inline const char* timeseries_units() {
-  return "# s,-,N,N,N,N m,m,rad/s,Pa,Pa,m,m,Pa,- | phase 1 = pressure-controlled, 2 = fixed "
-         "volume settling, 3 = fixed volume measuring; intruder_fz is the lift, intruder_fx the "
-         "drag";
-}
+// The columns of timeseries.csv with their units (io/csv_table.hpp). phase:
+// 1 = pressure-controlled, 2 = fixed-volume settling, 3 = fixed-volume
+// measuring; intruder_fz is the lift, intruder_fx the drag.
+inline constexpr io::CsvColumn kTimeseriesColumns[] = {
+    {"time", "s"},
+    {"phase", "1"},
+    {"intruder_fx", "N"},
+    {"intruder_fy", "N"},
+    {"intruder_fz", "N"},
+    {"intruder_ty", "N m"},
+    {"intruder_z", "m"},
+    {"intruder_wy", "rad/s"},
+    {"wall_pressure_top", "Pa"},
+    {"wall_pressure_bottom", "Pa"},
+    {"wall_z_top", "m"},
+    {"wall_z_bottom", "m"},
+    {"wall_shear_stress", "Pa"},
+    {"packing_fraction", "1"},
+};
 
-// Writes all samples to `path` atomically (temporary file, then rename).
+// Writes all samples to `path` and its units sidecar, atomically (temporary
+// file, then rename); false if either cannot be written.
 bool write_timeseries(const std::string& path, const std::vector<Sample>& s);
 
 }  // namespace granlift::measure

@@ -5,11 +5,16 @@
 // profile u = gamma0 z + u0 (slope gamma0, zero at z = -u0/gamma0).
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
+#include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <fmt/printf.h>
+
 #include "core/particles.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
 
 namespace granlift::measure {
 
@@ -55,14 +60,23 @@ class VelocityProfile {
     return l;
   }
 
+  // The columns of velocity_profile.csv: the mean streamwise bed velocity
+  // per z bin over the measure phase and the samples it averages.
+  static constexpr io::CsvColumn kColumns[] = {{"z", "m"}, {"u", "m/s"}, {"samples", "1"}};
+
+  // Writes `path` and its units sidecar atomically; false if it cannot.
   bool write(const std::string& path) const {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) return false;
-    std::fprintf(f, "# mean streamwise bed velocity per z bin over the measure phase; z in m, u in m/s\n");
-    std::fprintf(f, "z,u,samples\n");
-    for (std::size_t k = 0; k < sum_.size(); ++k)
-      if (count_[k] > 0) std::fprintf(f, "%.9g,%.9g,%.0f\n", centre(k), sum_[k] / count_[k], count_[k]);
-    return std::fclose(f) == 0;
+    try {
+      io::write_units_sidecar(path, kColumns);
+    } catch (const std::exception&) {
+      return false;
+    }
+    return io::try_write_file_atomically(path, [&](std::ostream& f) {
+      f << io::csv_header(kColumns) << '\n';
+      for (std::size_t k = 0; k < sum_.size(); ++k)
+        if (count_[k] > 0)
+          f << fmt::sprintf("%.9g,%.9g,%.0f\n", centre(k), sum_[k] / count_[k], count_[k]);
+    });
   }
 
   // For checkpoints.

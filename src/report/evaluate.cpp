@@ -264,35 +264,30 @@ class View {
       slip = number(r, "slip_velocity");
     } else {
       throw std::runtime_error(fmt::format(
-          "{}: {} is known only for results.csv rows and for a fluid.csv whose '#' line gives "
-          "rho_f, eta, a, gamma0 and P0", t_.source, c));
+          "{}: {} is known only for results.csv rows and for a fluid.csv with the columns "
+          "rho_f, eta, a, gamma0 and P0 (granlift fluid writes them)", t_.source, c));
     }
     const double v = c == "theory.lift_saffman" ? theory::saffman_lift(f, slip)
                                                 : theory::shi_rzehak_lift(f, slip);
     return {v, 0.0};
   }
-  // fluid.csv's '#' line: "... rho_f=1450 kg/m3 eta=77.7 Pa s a=0.0075 m gamma0=5 1/s P0=1000 Pa ..."
+  // fluid.csv's parameter columns (the same on every row): rho_f (kg/m3),
+  // eta (Pa s), a (m), gamma0 (1/s), P0 (Pa).
   void read_fluid_analogue() {
-    for (const auto& line : t_.comments) {
-      std::map<std::string, double> kv;
-      std::stringstream ss(line);
-      std::string tok;
-      while (ss >> tok) {
-        const auto eq = tok.find('=');
-        if (eq == std::string::npos) continue;
-        if (const auto v = to_number(tok.substr(eq + 1))) kv[tok.substr(0, eq)] = *v;
-      }
-      if (kv.count("rho_f") && kv.count("eta") && kv.count("a") && kv.count("gamma0")) {
-        theory::FluidAnalogue f;
-        f.density = kv["rho_f"];
-        f.viscosity = kv["eta"];
-        f.radius = kv["a"];
-        f.shear_rate = kv["gamma0"];
-        f.pressure = kv.count("P0") ? kv["P0"] : 0.0;
-        fluid_ = f;
-        return;
-      }
-    }
+    if (t_.rows.empty()) return;
+    auto at = [&](const char* c) -> std::optional<double> {
+      const int i = t_.index(c);
+      return i < 0 ? std::nullopt : to_number(t_.rows.front()[static_cast<std::size_t>(i)]);
+    };
+    const auto rho_f = at("rho_f"), eta = at("eta"), a = at("a"), gamma0 = at("gamma0");
+    if (!rho_f || !eta || !a || !gamma0) return;
+    theory::FluidAnalogue f;
+    f.density = *rho_f;
+    f.viscosity = *eta;
+    f.radius = *a;
+    f.shear_rate = *gamma0;
+    f.pressure = at("P0").value_or(0.0);
+    fluid_ = f;
   }
 
   const Table& t_;

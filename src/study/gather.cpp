@@ -10,6 +10,8 @@
 #include <fmt/ranges.h>
 
 #include "io/atomic_file.hpp"
+#include "io/csv_table.hpp"
+#include "study/results_units.hpp"
 #include "study/lift_fits.hpp"
 #include "study/sweep.hpp"
 
@@ -135,12 +137,22 @@ GatherReport gather(const fs::path& out_dir, const Study* study) {
     }
     csv += "\n";
   }
+  std::vector<std::pair<std::string, bool>> typed;
+  for (const auto& c : order) {
+    bool text = false;
+    for (const auto& r : rows) {
+      auto it = r.cells.find(c);
+      if (it != r.cells.end() && !it->second.is_number() && !it->second.is_null()) text = true;
+    }
+    typed.emplace_back(c, text);
+  }
+  io::write_units_json((out_dir / "results.csv").string(), results_units(typed));
   io::write_file_atomically((out_dir / "results.csv").string(), csv);
   rep.rows = static_cast<int>(rows.size());
 
   auto sets = lift_sets(std::move(points));
   io::write_file_atomically((out_dir / "fits.csv").string(), fits_csv(sets));
-  io::write_file_atomically((out_dir / "fits.units.json").string(), fits_units().dump(2) + "\n");
+  io::write_units_json((out_dir / "fits.csv").string(), fits_units());
   rep.fit_sets = static_cast<int>(sets.size());
   return rep;
 }

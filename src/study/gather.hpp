@@ -33,7 +33,8 @@ struct GatherReport {
 // and writes DIR/results.csv: name, status, groups, case.* columns in
 // case-file order, then every other summary quantity (sorted); union over
 // all cases, missing values empty. `study` (may be null) supplies groups.
-// Also writes DIR/fits.csv and DIR/fits.units.json from the done runs.
+// Also writes DIR/fits.csv from the done runs, and each table's units
+// sidecar (results.units.json, fits.units.json; io/csv_table.hpp).
 GatherReport gather(const std::filesystem::path& out_dir, const Study* study);
 
 }  // namespace granlift::study

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "io/csv_table.hpp"
 #include "study/gather.hpp"
 
 namespace granlift::study {
@@ -40,11 +41,7 @@ std::string text_at(const nlohmann::json& j, std::initializer_list<const char*> 
 }
 
 // The columns of fits.csv with their units.
-struct Column {
-  const char* name;
-  const char* unit;
-};
-constexpr Column kColumns[] = {
+constexpr io::CsvColumn kColumns[] = {
     {"set", ""},
     {"shear_rate", "1/s"},
     {"pressure", "Pa"},
@@ -171,9 +168,7 @@ CurveFits fit_lift_curve(const std::vector<double>& x, const std::vector<double>
 }
 
 std::string fits_csv(const std::vector<LiftSet>& sets) {
-  std::string csv;
-  for (const auto& c : kColumns) csv += fmt::format("{}{}", csv.empty() ? "" : ",", c.name);
-  csv += "\n";
+  std::string csv = io::csv_header(kColumns) + "\n";
   for (const auto& set : sets) {
     std::vector<double> us, fs, es, u, f, e;
     for (const auto& p : set.points) {
@@ -223,10 +218,6 @@ std::string fits_csv(const std::vector<LiftSet>& sets) {
   return csv;
 }
 
-nlohmann::ordered_json fits_units() {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& c : kColumns) j[c.name] = c.unit;
-  return j;
-}
+nlohmann::ordered_json fits_units() { return io::csv_units(kColumns); }
 
 }  // namespace granlift::study

@@ -50,7 +50,7 @@ const char* kHeader =
     "lift_positive_pressure,drag_stokes";
 
 struct Table {
-  std::string comment, header;
+  std::string header;
   std::vector<std::map<std::string, double>> rows;
 };
 
@@ -60,10 +60,6 @@ Table parse(const std::string& out) {
   std::string line;
   std::vector<std::string> cols;
   while (std::getline(ss, line)) {
-    if (line.rfind("#", 0) == 0) {
-      t.comment += line;
-      continue;
-    }
     std::vector<std::string> f;
     std::stringstream ls(line);
     std::string x;
@@ -92,12 +88,14 @@ TEST(TheoryCli, BaseCaseTable) {
   const auto r = run_theory(kCase + " --slip 0,0.05,0.1,0.2,0.3,0.5");
   ASSERT_EQ(r.code, 0) << r.err;
   const Table t = parse(r.out);
+  // stdout is the CSV alone, header first.
+  EXPECT_EQ(r.out.rfind(kHeader, 0), 0u) << r.out;
   EXPECT_EQ(t.header, kHeader);
-  // The comment line states the analogue: rho_f = 1450, eta = 77.65 (§8).
-  EXPECT_NE(t.comment.find("rho_f=1450 kg/m3"), std::string::npos) << t.comment;
-  EXPECT_NE(t.comment.find("eta=77.65"), std::string::npos) << t.comment;
-  EXPECT_NE(t.comment.find("a=0.0075 m"), std::string::npos) << t.comment;
-  EXPECT_NE(t.comment.find("P0=1000 Pa"), std::string::npos) << t.comment;
+  // stderr states the analogue: rho_f = 1450, eta = 77.65 (§8).
+  EXPECT_NE(r.err.find("rho_f=1450 kg/m3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("eta=77.65"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a=0.0075 m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("P0=1000 Pa"), std::string::npos) << r.err;
   ASSERT_EQ(t.rows.size(), 6u);
   const double eta = eta_of(5.0, 1000.0), a = 0.0075, pi = std::numbers::pi;
   // Shi–Rzehak with eta = 77.650 (a python re-implementation of eq. C.2-C.3;
@@ -140,7 +138,7 @@ TEST(TheoryCli, OverridesAndPackingFraction) {
   r = run_theory(kCase + " --slip 0.1 --set intruder.size_ratio=4 --packing-fraction 0.6");
   ASSERT_EQ(r.code, 0) << r.err;
   t = parse(r.out);
-  EXPECT_NE(t.comment.find("rho_f=1500 kg/m3"), std::string::npos) << t.comment;
+  EXPECT_NE(r.err.find("rho_f=1500 kg/m3"), std::string::npos) << r.err;
   const double e5 = eta_of(5.0, 1000.0);
   EXPECT_NEAR(t.rows.at(0).at("drag_stokes"), -6 * pi * e5 * 0.01 * 0.1, 1e-8);
   const double reg = 1500 * 5 * 1e-4 / e5, res = 1500 * 0.1 * 0.01 / e5;

@@ -1,6 +1,6 @@
 // `granlift fluid` end to end: bad arguments exit 2 naming the flag; a tiny
 // run writes fluid.csv (Re_i and C_D from theory/granular_scaling.hpp, d in
-// its '#' line), fluid_surface_<u>.csv, fluid_field_<u>.csv and
+// its parameter columns), fluid_surface_<u>.csv, fluid_field_<u>.csv and
 // fluid_pathlines_<u>.csv with the documented columns; the plane velocity
 // the pathlines follow. The CLI tests are skipped when the granlift binary
 // has not been built (test_fluid does not depend on it).
@@ -9,8 +9,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -43,15 +45,14 @@ std::string first_line(const fs::path& f, int skip = 0) {
   for (int i = 0; i <= skip; ++i) std::getline(in, line);
   return line;
 }
-// The rows of a CSV file with its header on the first line ('#' lines
-// skipped), column name -> value.
-std::vector<std::map<std::string, double>> read_rows(const fs::path& f) {
+// The rows of a CSV file with its header on the first line, column name ->
+// cell text.
+std::vector<std::map<std::string, std::string>> read_cells(const fs::path& f) {
   std::ifstream in(f);
   std::string line;
   std::vector<std::string> cols;
-  std::vector<std::map<std::string, double>> rows;
+  std::vector<std::map<std::string, std::string>> rows;
   while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
@@ -59,11 +60,33 @@ std::vector<std::map<std::string, double>> read_rows(const fs::path& f) {
       cols = cells;
       continue;
     }
-    std::map<std::string, double> r;
-    for (std::size_t i = 0; i < cols.size() && i < cells.size(); ++i) r[cols[i]] = std::stod(cells[i]);
+    EXPECT_EQ(cells.size(), cols.size()) << line;
+    std::map<std::string, std::string> r;
+    for (std::size_t i = 0; i < cols.size() && i < cells.size(); ++i) r[cols[i]] = cells[i];
     rows.push_back(r);
   }
   return rows;
+}
+// The same with the numeric cells as numbers.
+std::vector<std::map<std::string, double>> read_rows(const fs::path& f) {
+  std::vector<std::map<std::string, double>> rows;
+  for (const auto& c : read_cells(f)) {
+    std::map<std::string, double> r;
+    for (const auto& [k, v] : c) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end != v.c_str() && *end == '\0') r[k] = x;
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+// The units sidecar NAME.units.json of NAME.csv as text.
+std::string units_of(const fs::path& csv) {
+  fs::path j = csv;
+  j.replace_extension(".units.json");
+  std::ifstream in(j);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("granlift_fluid_cli_" + name);
@@ -108,8 +131,16 @@ TEST(FluidCli, TinyRunWritesTheFourFiles) {
   const fs::path out = d / "out";
   EXPECT_EQ(first_line(out / "fluid.csv"),
             "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,lift_positive_pressure,"
-            "reynolds,drag_coefficient");
-  EXPECT_NE(first_line(out / "fluid.csv", 1).find(" d=0.005 m "), std::string::npos);
+            "reynolds,drag_coefficient,d,rho,rho_f,eta,a,gamma0,P0,wall,grid,grid_size,far_field,"
+            "outer_radius,outer_condition");
+  // Every file has its units sidecar.
+  for (const char* f : {"fluid.csv", "fluid_surface_0.1.csv", "fluid_field_0.1.csv",
+                        "fluid_pathlines_0.1.csv"})
+    EXPECT_EQ(units_of(out / f).rfind("{", 0), 0u) << f;
+  EXPECT_NE(units_of(out / "fluid.csv").find("\"drag\": \"N\""), std::string::npos);
+  EXPECT_NE(units_of(out / "fluid_field_0.1.csv").find("\"u\": \"m/s\""), std::string::npos);
+  EXPECT_NE(units_of(out / "fluid_surface_0.1.csv").find("\"pressure\": \"Pa\""), std::string::npos);
+  EXPECT_NE(units_of(out / "fluid_pathlines_0.1.csv").find("\"t\": \"s\""), std::string::npos);
   EXPECT_EQ(first_line(out / "fluid_surface_0.1.csv"),
             "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z");
   EXPECT_EQ(first_line(out / "fluid_field_0.1.csv"), "x,z,u,w,p");
@@ -117,11 +148,12 @@ TEST(FluidCli, TinyRunWritesTheFourFiles) {
   // Row: u_s = 0.1 and u*_s = 0.1/(5 * 0.02) = 1; Re_i and C_D of the paper
   // defaults (rho = 2500 kg/m3, d_i = 1.5 cm) with the row's drag, and the
   // analogue's eta = mu(I) P0/gamma0.
-  const std::string row = first_line(out / "fluid.csv", 2);
+  const std::string row = first_line(out / "fluid.csv", 1);
   EXPECT_EQ(row.rfind("0.1,1,", 0), 0u) << row;
   const auto rows = read_rows(out / "fluid.csv");
   ASSERT_EQ(rows.size(), 1u);
   const auto& q = rows[0];
+  EXPECT_DOUBLE_EQ(q.at("d"), 0.005);
   namespace th = granlift::theory;
   const double eta = th::granular_viscosity(
       th::mu_of_I(th::inertial_number(5.0, 0.005, 1000.0, 2500.0)), 1000.0, 5.0);
@@ -183,8 +215,11 @@ TEST(FluidCli, ExplicitGridAndCentralFarField) {
                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("grid 4x4x16"), std::string::npos) << r.out;
-  const std::string units = first_line(d / "out" / "fluid.csv", 1);
-  EXPECT_NE(units.find("grid=explicit (4x4x16) far_field=central"), std::string::npos) << units;
+  const auto cells = read_cells(d / "out" / "fluid.csv");
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].at("grid"), "explicit");
+  EXPECT_EQ(cells[0].at("grid_size"), "4x4x16");
+  EXPECT_EQ(cells[0].at("far_field"), "central");
 }
 
 TEST(FluidCli, LimitedFarFieldAndOutflowConditionAreRecorded) {
@@ -194,7 +229,9 @@ TEST(FluidCli, LimitedFarFieldAndOutflowConditionAreRecorded) {
                            " --slip 0.1 --outer-radius 3 --grid-size 4x4x16 --outer-condition outflow --out " +
                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::string units = first_line(d / "out" / "fluid.csv", 1);
-  EXPECT_NE(units.find("far_field=limited outer_radius=3a outer_condition=outflow"), std::string::npos)
-      << units;
+  const auto cells = read_cells(d / "out" / "fluid.csv");
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].at("far_field"), "limited");
+  EXPECT_EQ(cells[0].at("outer_radius"), "3");
+  EXPECT_EQ(cells[0].at("outer_condition"), "outflow");
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <numbers>
 
 #include "contact/hertz_mindlin.hpp"
@@ -194,10 +195,14 @@ TEST(FlowField, SerializeRoundTripAndCsv) {
   const auto path = std::filesystem::temp_directory_path() / "granlift_field_test.csv";
   a.write_csv(path.string());
   std::ifstream in(path);
-  std::string h, u;
+  std::string h, row;
   std::getline(in, h);
-  std::getline(in, u);
+  std::getline(in, row);
   EXPECT_EQ(h, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic");
-  EXPECT_EQ(u.substr(0, 12), "# m,m,m/s,m/");
+  EXPECT_NE(row.rfind("#", 0), 0u) << row;  // no comment rows
+  std::ifstream uj(std::filesystem::temp_directory_path() / "granlift_field_test.units.json");
+  std::stringstream us;
+  us << uj.rdbuf();
+  EXPECT_NE(us.str().find("\"pressure_kinetic\": \"Pa\""), std::string::npos) << us.str();
   std::filesystem::remove(path);
 }

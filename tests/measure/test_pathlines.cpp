@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "measure/pathlines.hpp"
@@ -94,14 +95,19 @@ TEST(Pathlines, Fig9SeedingReachesAboveTheZeroVelocityPlane) {
 
 TEST(Pathlines, CsvHasItsHeaderFirst) {
   const auto path = std::filesystem::temp_directory_path() / "granlift_pathlines_test.csv";
-  gm::write_pathlines(path.string(), {{0, 0.0, -0.5, 0.25}, {0, 0.01, -0.49, 0.25}}, "test lines");
+  gm::write_pathlines(path.string(), {{0, 0.0, -0.5, 0.25}, {0, 0.01, -0.49, 0.25}});
   std::ifstream in(path);
-  std::string h, u, r;
+  std::string h, r;
   std::getline(in, h);
-  std::getline(in, u);
   std::getline(in, r);
   EXPECT_EQ(h, "line,t,x,z");
-  EXPECT_EQ(u, "# -,s,m,m | test lines");
   EXPECT_EQ(r, "0,0,-0.5,0.25");
+  // The units are in the sidecar granlift_pathlines_test.units.json.
+  const auto units = std::filesystem::temp_directory_path() / "granlift_pathlines_test.units.json";
+  std::ifstream uj(units);
+  std::stringstream ss;
+  ss << uj.rdbuf();
+  EXPECT_EQ(ss.str(), "{\n  \"line\": \"1\",\n  \"t\": \"s\",\n  \"x\": \"m\",\n  \"z\": \"m\"\n}\n");
   std::filesystem::remove(path);
+  std::filesystem::remove(units);
 }

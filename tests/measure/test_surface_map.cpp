@@ -147,13 +147,20 @@ TEST(SurfaceMap, WritesCsvWithFluidColumnsAndVtp) {
   m.write_csv((dir / "surface.csv").string());
   m.write_vtp((dir / "surface.vtp").string());
   std::ifstream f(dir / "surface.csv");
-  std::string header, units, line;
+  std::string header, line;
   std::getline(f, header);
-  std::getline(f, units);
   EXPECT_EQ(header, "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z");
-  EXPECT_EQ(units.substr(0, 2), "# ");
   int rows = 0;
-  while (std::getline(f, line)) ++rows;
+  while (std::getline(f, line)) {
+    EXPECT_NE(line.rfind("#", 0), 0u) << line;
+    ++rows;
+  }
+  {
+    std::ifstream uj(dir / "surface.units.json");
+    std::stringstream us;
+    us << uj.rdbuf();
+    EXPECT_NE(us.str().find("\"theta\": \"rad\""), std::string::npos) << us.str();
+  }
   EXPECT_EQ(rows, m.grid().bins());
   std::ifstream v(dir / "surface.vtp");
   std::stringstream ss;
