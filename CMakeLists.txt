@@ -14,6 +14,11 @@ option(GRANLIFT_NATIVE "Tune for the build machine (-march=native); OFF for a po
 option(GRANLIFT_TESTS "Build the GoogleTest suite" ON)
 option(GRANLIFT_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(GRANLIFT_FLUID "Build the Navier-Stokes fluid solver (needs UMFPACK)" ON)
+option(GRANLIFT_PYTHON "Build the python module granlift (needs pybind11-dev)" ON)
+# Where the python packages go under the install prefix (Debian's layout:
+# on sys.path for /usr); the installed binary finds granlift_figures there.
+set(GRANLIFT_INSTALL_PYTHONDIR "lib/python3/dist-packages" CACHE STRING
+    "python package folder, relative to the install prefix")
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(GRANLIFT_NATIVE)
@@ -31,11 +36,37 @@ find_package(ZLIB REQUIRED)
 
 add_definitions(-DGRANLIFT_VERSION="${PROJECT_VERSION}")
 add_definitions(-DGRANLIFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_definitions(-DGRANLIFT_INSTALL_PYTHONDIR="${GRANLIFT_INSTALL_PYTHONDIR}")
+
+# The python module links the engine's static libraries into a shared
+# object, so they are position-independent; -fno-semantic-interposition
+# keeps the inlining (and so the arithmetic) of the non-PIC build.
+if(GRANLIFT_PYTHON)
+  # Debian's interpreter (it has python3-numpy), not a pyenv shim on PATH.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "python3 for the module and its tests")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND OR NOT Python3_FOUND)
+    message(STATUS "granlift: no pybind11 or python3 development files: python module not built "
+                   "(apt-get install pybind11-dev python3-dev)")
+    set(GRANLIFT_PYTHON OFF)
+  else()
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+  endif()
+endif()
 
 add_subdirectory(src)
 
 add_executable(granlift src/cli/main.cpp)
 target_link_libraries(granlift PRIVATE granlift_cli)
+if(GRANLIFT_PYTHON)
+  add_subdirectory(src/python_module)
+endif()
+include(cmake/install.cmake)
 
 if(GRANLIFT_TESTS)
   enable_testing()

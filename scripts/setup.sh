@@ -4,7 +4,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev
       libcli11-dev libfmt-dev zlib1g-dev nlohmann-json3-dev libsuitesparse-dev python3 python3-numpy
-      python3-matplotlib)
+      python3-matplotlib
+      # the python module (import granlift), its tests and the notebook
+      pybind11-dev python3-dev python3-pytest python3-pandas jupyter-nbconvert python3-ipykernel
+      python3-nbclient)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -12,5 +15,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${GRANLIFT_CMAKE_ARGS:-}
+# Debian's python3 (with its numpy) for the module, not a pyenv one on PATH.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 ${GRANLIFT_CMAKE_ARGS:-}
 cmake --build build -j"$(nproc)"

@@ -7,12 +7,14 @@ function(granlift_part name)
   list(FILTER srcs EXCLUDE REGEX "/cli/main\\.cpp$")
   if(srcs)
     add_library(granlift_${name} STATIC ${srcs})
-    target_include_directories(granlift_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${P_INCLUDES})
+    target_include_directories(granlift_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                               ${P_INCLUDES})
     target_link_libraries(granlift_${name} PUBLIC ${P_DEPS} OpenMP::OpenMP_CXX fmt::fmt
                           nlohmann_json::nlohmann_json)
   else()
     add_library(granlift_${name} INTERFACE)
-    target_include_directories(granlift_${name} INTERFACE ${PROJECT_SOURCE_DIR}/src ${P_INCLUDES})
+    target_include_directories(granlift_${name} INTERFACE
+                               $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> ${P_INCLUDES})
     target_link_libraries(granlift_${name} INTERFACE ${P_DEPS} OpenMP::OpenMP_CXX fmt::fmt
                           nlohmann_json::nlohmann_json)
   endif()

@@ -1,8 +1,10 @@
 // `granlift figures DIR`: the paper's figures (PNG/PDF) from a study
-// directory, drawn by the python package in python/ (numpy + matplotlib).
-// This command finds the script and a python3 that has matplotlib, passes
-// its own executable (for `granlift theory` curves) and returns the script's
-// exit status: 0 written/skipped, 1 a figure failed, 2 bad input.
+// directory, drawn by the python package granlift_figures (numpy +
+// matplotlib). This command finds the package (installed beside the binary,
+// or in the source tree) and a python3 that has matplotlib, runs
+// `python3 -m granlift_figures` with its own executable (for `granlift
+// theory` curves) and returns its exit status: 0 written/skipped, 1 a figure
+// failed, 2 bad input.
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +19,12 @@
 
 #ifndef GRANLIFT_SOURCE_DIR
 #define GRANLIFT_SOURCE_DIR "."
+#endif
+// The python package folder relative to the install prefix (CMake's
+// GRANLIFT_INSTALL_PYTHONDIR): an installed binary PREFIX/bin/granlift finds
+// PREFIX/GRANLIFT_INSTALL_PYTHONDIR/granlift_figures.
+#ifndef GRANLIFT_INSTALL_PYTHONDIR
+#define GRANLIFT_INSTALL_PYTHONDIR "lib/python3/dist-packages"
 #endif
 
 namespace granlift::cli {
@@ -84,8 +92,16 @@ std::string find_python(std::string& tried) {
   return {};
 }
 
+// The folder holding granlift_figures/: $GRANLIFT_PYTHON_DIR if set, else
+// the install prefix's python folder when this binary is installed there,
+// else the source tree's python/.
 fs::path python_dir() {
   if (const char* env = std::getenv("GRANLIFT_PYTHON_DIR"); env && *env) return fs::path(env);
+  if (const auto self = study::self_executable(); !self.empty()) {
+    const fs::path installed = self.parent_path().parent_path() / GRANLIFT_INSTALL_PYTHONDIR;
+    std::error_code ec;
+    if (fs::is_regular_file(installed / "granlift_figures" / "__main__.py", ec)) return installed;
+  }
   return fs::path(GRANLIFT_SOURCE_DIR) / "python";
 }
 
@@ -100,10 +116,11 @@ int run_figures(const FiguresOptions& o) {
               << " does not exist (run the study first, or give the study directory)\n";
     return 2;
   }
-  const fs::path script = python_dir() / "make_figures.py";
+  const fs::path pydir = python_dir();
+  const fs::path script = pydir / "granlift_figures" / "__main__.py";
   if (!fs::is_regular_file(script)) {
-    std::cerr << "granlift figures: error: plotting script not found: " << script.string()
-              << " (set GRANLIFT_PYTHON_DIR to the granlift python/ folder)\n";
+    std::cerr << "granlift figures: error: plotting package not found: " << script.string()
+              << " (set GRANLIFT_PYTHON_DIR to the folder holding granlift_figures/)\n";
     return 1;
   }
   std::string tried;
@@ -114,7 +131,7 @@ int run_figures(const FiguresOptions& o) {
               << " (or set GRANLIFT_PYTHON to such an interpreter)\n";
     return 1;
   }
-  std::vector<std::string> args = {py, "-u", script.string(), o.dir, "--format", o.formats};
+  std::vector<std::string> args = {py, "-u", "-m", "granlift_figures", o.dir, "--format", o.formats};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (!o.only.empty()) args.insert(args.end(), {"--only", o.only});
   if (const auto self = study::self_executable(); !self.empty()) {
@@ -122,7 +139,9 @@ int run_figures(const FiguresOptions& o) {
   }
   study::ProcessSpec script_run;
   script_run.argv = std::move(args);
-  script_run.env = {{"MPLBACKEND", "Agg"}};  // no display needed
+  std::string pythonpath = pydir.string();
+  if (const char* env = std::getenv("PYTHONPATH"); env && *env) pythonpath += std::string(":") + env;
+  script_run.env = {{"MPLBACKEND", "Agg"}, {"PYTHONPATH", pythonpath}};  // no display needed
   std::cout.flush();
   try {
     const auto exit = study::run_process(script_run);

@@ -296,7 +296,7 @@ TEST(FiguresCommand, MissingPythonScriptIsAClearError) {
   const auto r = run("GRANLIFT_PYTHON_DIR=" + q(tmp.path()) + " " + granlift_bin() + " figures " +
                      q(tmp.path()));
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_NE(r.out.find("plotting script not found"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("plotting package not found"), std::string::npos) << r.out;
 }
 
 TEST(FiguresCommand, PythonWithoutMatplotlibSaysWhatToInstall) {
