@@ -64,7 +64,7 @@ TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
   const std::string surf = slurp(a / "surface.csv");
   EXPECT_EQ(surf.substr(0, surf.find('\n')),
             "theta,phi,nx,ny,nz,area,pressure,shear_x,shear_y,shear_z,P_z,tau_z,sigma_z");
-  EXPECT_EQ(std::count(surf.begin(), surf.end(), '\n'), 2 + 96);
+  EXPECT_EQ(std::count(surf.begin(), surf.end(), '\n'), 1 + 96);  // header, 96 bins
 
   // Kill B in the measure phase (> 0.15 s: timeseries lines > 150) after
   // a checkpoint, then resume.
