@@ -271,3 +271,7 @@ def main(argv=None):
     print("granlift plot: " + verdict(run).replace("$P_0$", "P0"))
     plt.close(fig)
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,6 +1,6 @@
 // `granlift figures DIR`: the paper's figures (PNG/PDF) from a study
-// directory, drawn by the python package in python/ (numpy + matplotlib).
-// This command finds the script and a python3 that has matplotlib, passes
+// directory, drawn by the python package granlift_figures (numpy + matplotlib).
+// This command finds the package and a python3 that has matplotlib, passes
 // its own executable (for `granlift theory` curves) and returns the script's
 // exit status: 0 written/skipped, 1 a figure failed, 2 bad input.
 #include <cstdlib>
@@ -45,7 +45,7 @@ int run_figures(const FiguresOptions& o) {
   if (const auto self = study::self_executable(); !self.empty()) {
     args.insert(args.end(), {"--granlift", self.string()});
   }
-  return run_python_script("figures", "make_figures.py", args);
+  return run_python_module("figures", "granlift_figures", args);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // forces, wall pressure against P0, packing fraction, wall gap, intruder
 // z and omega_y over time with the phases shaded, the measure-phase mean
 // with its running correlated standard error and n_eff, and a one-line
-// verdict on steadiness. Drawn by python/plot_run.py, which takes every
+// verdict on steadiness. Drawn by granlift_figures.run_figure, which takes every
 // statistic from `granlift stats` (this executable) and the summary; works
 // on finished, unfinished (no summary.json yet) and resumed runs.
 #include <filesystem>
@@ -50,7 +50,7 @@ int run_plot(const PlotOptions& o) {
                                     "--provenance",
                                     io::provenance_json(io::collect_provenance()).dump()};
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
-  return run_python_script("plot", "plot_run.py", args);
+  return run_python_module("plot", "granlift_figures.run_figure", args);
 }
 
 }  // namespace

@@ -9,6 +9,9 @@
 #ifndef GRANLIFT_SOURCE_DIR
 #define GRANLIFT_SOURCE_DIR "."
 #endif
+#ifndef GRANLIFT_INSTALL_PYTHONDIR
+#define GRANLIFT_INSTALL_PYTHONDIR "lib/python3/dist-packages"
+#endif
 
 namespace granlift::cli {
 
@@ -71,15 +74,21 @@ std::string find_python(std::string& tried) {
 
 fs::path python_dir() {
   if (const char* env = std::getenv("GRANLIFT_PYTHON_DIR"); env && *env) return fs::path(env);
+  if (const auto self = study::self_executable(); !self.empty()) {
+    const fs::path installed = self.parent_path().parent_path() / GRANLIFT_INSTALL_PYTHONDIR;
+    std::error_code ec;
+    if (fs::is_regular_file(installed / "granlift_figures" / "__main__.py", ec)) return installed;
+  }
   return fs::path(GRANLIFT_SOURCE_DIR) / "python";
 }
 
-int run_python_script(const std::string& command, const std::string& script_name,
+int run_python_module(const std::string& command, const std::string& module,
                       const std::vector<std::string>& args) {
-  const fs::path script = python_dir() / script_name;
-  if (!fs::is_regular_file(script)) {
-    std::cerr << "granlift " << command << ": error: plotting script not found: " << script.string()
-              << " (set GRANLIFT_PYTHON_DIR to the granlift python/ folder)\n";
+  const fs::path pydir = python_dir();
+  const fs::path package = pydir / "granlift_figures" / "__main__.py";
+  if (!fs::is_regular_file(package)) {
+    std::cerr << "granlift " << command << ": error: plotting package not found: " << package.string()
+              << " (set GRANLIFT_PYTHON_DIR to the folder holding granlift_figures/)\n";
     return 1;
   }
   std::string tried;
@@ -91,9 +100,11 @@ int run_python_script(const std::string& command, const std::string& script_name
     return 1;
   }
   study::ProcessSpec run;
-  run.argv = {py, "-u", script.string()};
+  run.argv = {py, "-u", "-m", module};
   run.argv.insert(run.argv.end(), args.begin(), args.end());
-  run.env = {{"MPLBACKEND", "Agg"}};  // no display needed
+  std::string pythonpath = pydir.string();
+  if (const char* env = std::getenv("PYTHONPATH"); env && *env) pythonpath += std::string(":") + env;
+  run.env = {{"MPLBACKEND", "Agg"}, {"PYTHONPATH", pythonpath}};  // no display needed
   std::cout.flush();
   try {
     const auto exit = study::run_process(run);

@@ -18,13 +18,17 @@ CLI::Validator figure_format_check();
 // `tried` lists the candidates.
 std::string find_python(std::string& tried);
 
-// $GRANLIFT_PYTHON_DIR, else the source tree's python/.
+// The folder holding granlift_figures/: $GRANLIFT_PYTHON_DIR if set, else
+// the install prefix's python folder when this binary is installed there
+// (PREFIX/bin/granlift, PREFIX/GRANLIFT_INSTALL_PYTHONDIR), else the source
+// tree's python/.
 std::filesystem::path python_dir();
 
-// Runs python/<script> with `args` (MPLBACKEND=Agg) and returns its exit
-// status; 1 with a message on stderr (prefixed by `command`) when the
-// script or a python with matplotlib is missing or cannot be started.
-int run_python_script(const std::string& command, const std::string& script,
+// Runs `python3 -m <module> args` with python_dir() first on PYTHONPATH
+// (MPLBACKEND=Agg) and returns its exit status; 1 with a message on stderr
+// (prefixed by `command`) when the package or a python with matplotlib is
+// missing or cannot be started.
+int run_python_module(const std::string& command, const std::string& module,
                       const std::vector<std::string>& args);
 
 }  // namespace granlift::cli
