@@ -30,6 +30,57 @@ struct Rng {
   double symmetric() { return 2.0 * uniform() - 1.0; }
 };
 
+struct Site { double x, y, z; };
+
+// The disks of one wall layer, binned in the periodic xy plane by bins at
+// least `reach` wide (the largest sum of two radii), so that a new disk is
+// tested against the disks of its own and the neighbouring bins only: the
+// same answer as a test against every disk, in time independent of the
+// layer's size.
+class DiskBins {
+ public:
+  DiskBins(const Box& box, double reach) : box_(box) {
+    for (int a = 0; a < 2; ++a) n_[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / reach)));
+    bins_.resize(static_cast<std::size_t>(n_[0]) * n_[1]);
+  }
+  // True if a disk of radius r at (x, y) overlaps none of `placed`.
+  bool free(double x, double y, double r, const std::vector<Site>& placed,
+            const std::vector<double>& radii) const {
+    int cx[3], cy[3], nxs = 0, nys = 0;
+    neighbours(bin(x, 0), 0, cx, nxs);
+    neighbours(bin(y, 1), 1, cy, nys);
+    for (int a = 0; a < nxs; ++a)
+      for (int b = 0; b < nys; ++b)
+        for (const auto q : bins_[static_cast<std::size_t>(cx[a]) * n_[1] + cy[b]]) {
+          const double dx = box_.minimum_image(x - placed[q].x, 0);
+          const double dy = box_.minimum_image(y - placed[q].y, 1);
+          if (dx * dx + dy * dy < (r + radii[q]) * (r + radii[q])) return false;
+        }
+    return true;
+  }
+  void add(double x, double y, std::size_t q) {
+    bins_[static_cast<std::size_t>(bin(x, 0)) * n_[1] + bin(y, 1)].push_back(q);
+  }
+
+ private:
+  int bin(double c, int axis) const {
+    const int k = static_cast<int>(std::floor((c - box_.lo[axis]) / box_.length(axis) * n_[axis]));
+    return std::clamp(k, 0, n_[axis] - 1);
+  }
+  // The bins k-1, k, k+1 (periodic), each once.
+  void neighbours(int k, int axis, int* out, int& count) const {
+    const int n = n_[axis];
+    count = 0;
+    for (int dk = -1; dk <= 1; ++dk) {
+      const int m = ((k + dk) % n + n) % n;
+      if (std::find(out, out + count, m) == out + count) out[count++] = m;
+    }
+  }
+  const Box& box_;
+  int n_[2] = {1, 1};
+  std::vector<std::vector<std::size_t>> bins_;
+};
+
 }  // namespace
 
 CellGeometry build_bed_and_walls(const io::CaseSpec& c, const CellScales& scales, const Box& box,
@@ -63,7 +114,6 @@ CellGeometry build_bed_and_walls(const io::CaseSpec& c, const CellScales& scales
   const int ny = std::max(1, static_cast<int>(std::floor(Ly / b)));
   const double bx = Lx / nx, by = Ly / ny, bz = b;
   const int K = static_cast<int>(std::ceil((n_bed / (4.0 * nx * ny) + 4.0) / 2.0)) + 2;
-  struct Site { double x, y, z; };
   std::vector<Site> sites;
   const double off[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   for (int k = -K; k < K; ++k)
@@ -104,18 +154,14 @@ CellGeometry build_bed_and_walls(const io::CaseSpec& c, const CellScales& scales
       const double jitter = layer == 0 ? 0.15 * d : 0.05 * d;
       std::vector<Site> placed;
       std::vector<double> radii;
+      DiskBins bins(box, 2.0 * rmax);
       const auto target = static_cast<std::size_t>(0.5 * area / (kPi * 0.25 * d * d));
       for (std::size_t attempt = 0; attempt < 400 * target && placed.size() < target; ++attempt) {
         const double r = 0.5 * d * (1.0 + poly * rng.symmetric());
         Site s{-0.5 * Lx + Lx * rng.uniform(), -0.5 * Ly + Ly * rng.uniform(),
                zc + jitter * rng.symmetric()};
-        bool ok = true;
-        for (std::size_t q = 0; q < placed.size() && ok; ++q) {
-          const double dx = box.minimum_image(s.x - placed[q].x, 0);
-          const double dy = box.minimum_image(s.y - placed[q].y, 1);
-          ok = dx * dx + dy * dy >= (r + radii[q]) * (r + radii[q]);
-        }
-        if (!ok) continue;
+        if (!bins.free(s.x, s.y, r, placed, radii)) continue;
+        bins.add(s.x, s.y, placed.size());
         placed.push_back(s);
         radii.push_back(r);
       }
@@ -133,13 +179,8 @@ CellGeometry build_bed_and_walls(const io::CaseSpec& c, const CellScales& scales
         for (int a = 0; a < nx; ++a)
           for (int b = 0; b < ny; ++b) {
             const double x = -0.5 * Lx + (a + 0.5) * Lx / nx, y = -0.5 * Ly + (b + 0.5) * Ly / ny;
-            bool ok = true;
-            for (std::size_t q = 0; q < placed.size() && ok; ++q) {
-              const double dx = box.minimum_image(x - placed[q].x, 0);
-              const double dy = box.minimum_image(y - placed[q].y, 1);
-              ok = dx * dx + dy * dy >= (r_fill + radii[q]) * (r_fill + radii[q]);
-            }
-            if (!ok) continue;
+            if (!bins.free(x, y, r_fill, placed, radii)) continue;
+            bins.add(x, y, placed.size());
             placed.push_back({x, y, zc});
             radii.push_back(r_fill);
           }

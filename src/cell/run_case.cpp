@@ -14,9 +14,12 @@
 #include "cell/run_case.hpp"
 
 #include "cell/adaptive_measure.hpp"
+#include "cell/health.hpp"
 #include "cell/shear_cell.hpp"
 #include "cell/summary.hpp"
 #include "io/atomic_file.hpp"
+#include "io/case_limits.hpp"
+#include "io/out_dir.hpp"
 #include "measure/microstructure.hpp"
 #include "measure/pathlines.hpp"
 #include "measure/velocity_profile.hpp"
@@ -27,20 +30,24 @@ namespace {
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
+  if (s >= 3.6e9) return fmt::format("{:.3g} h", s / 3600);  // beyond the hh:mm:ss of a long
   const auto t = static_cast<long>(s + 0.5);
   return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
 }
 
 }  // namespace
 
-nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool resume,
+nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, const RunOptions& options,
                         std::function<void(const std::string&)> progress) {
   namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
+  const io::OutDirLock lock(out_dir);  // creates it; one run at a time
   const std::string ckpt = (fs::path(out_dir) / "checkpoint.bin").string();
   const std::string summary_path = (fs::path(out_dir) / "summary.json").string();
   const std::string ts_path = (fs::path(out_dir) / "timeseries.csv").string();
-  fs::remove(summary_path);  // never leave a stale summary beside a new run
+  const bool resume = options.resume && fs::exists(ckpt);
+  // A new run owns the directory: the outputs of an earlier run of the
+  // same case go, another case's are refused (or removed with --clean).
+  if (!resume) io::claim_for_new_run(out_dir, c, options.clean);
 
   const auto wall_start = std::chrono::steady_clock::now();
   ShearCell cell(c);
@@ -80,9 +87,9 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     return e;
   };
   bool resumed = false;
-  if (resume && fs::exists(ckpt)) {
+  if (resume) {
     std::string extra;
-    cell.read_checkpoint(ckpt, samples, &extra);
+    cell.read_checkpoint(ckpt, samples, &extra, options.allow_thread_change);
     std::uint64_t len = 0;
     const std::size_t nb = profile.sums().size() * sizeof(double);
     if (extra.size() < sizeof len) throw std::runtime_error("checkpoint: missing measurement block");
@@ -93,6 +100,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     std::memcpy(profile.sums().data(), extra.data() + sizeof len + len, nb);
     std::memcpy(profile.counts().data(), extra.data() + sizeof len + len + nb, nb);
     resumed = true;
+    fs::remove(summary_path);  // the checkpoint is good: the summary to come replaces it
   } else {
     sim.setup();
     micro.maybe_snapshot(0, sim.particles);
@@ -125,9 +133,13 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
     // Steps that nobody observes are fused with the next (Simulation::step):
     // a step ends synchronised where it is sampled, snapshotted or
     // checkpointed, and at the end.
+    const bool checked = next % io::limits::kHealthCheckSteps == 0 ||
+                         (ckpt_every && next % ckpt_every == 0) || next >= total;
     const bool observed = (sample_every && next % sample_every == 0) || micro.observes(next) ||
-                          (ckpt_every && next % ckpt_every == 0) || next >= total;
+                          checked;
     cell.step(observed);
+    if (checked)
+      if (auto failure = check_health(cell)) throw HealthError(std::move(*failure));
     const int ph = cell.phase();
     if (ph == 3) {
       ++measure_steps;
@@ -166,6 +178,8 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, bool 
   perf.wall_seconds = wall_seconds;
   perf.threads = omp_get_max_threads();
   perf.resumed = resumed;
+  perf.checkpoint_threads = cell.checkpoint_threads();
+  perf.implausible = options.implausible;
   nlohmann::json j = run_summary(cell, samples, profile, perf);
   j["adaptive_measure"] = adaptive.summary(cell, samples);
   j["case"] = io::case_to_json(c);  // the case as given (adaptive_measure says how long phase 3 ran)

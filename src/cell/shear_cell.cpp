@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cell/checkpoint.hpp"
+#include "io/case_plausibility.hpp"
 
 namespace granlift::cell {
 
@@ -21,6 +22,7 @@ constexpr std::uint8_t kIntruder = static_cast<std::uint8_t>(Kind::Intruder);
 
 ShearCell::ShearCell(const io::CaseSpec& c) : spec_(c), scales_(cell_scales(c)) {
   if (spec_.run.threads > 0) omp_set_num_threads(spec_.run.threads);
+  io::check_case_size(c, omp_get_max_threads());  // before anything is allocated
   sim_.materials.add(c.material);
   sim_.dt = c.run.time_step;
   const double d = scales_.d;
@@ -196,7 +198,7 @@ void ShearCell::write_checkpoint(const std::string& path,
 }
 
 void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
-                                std::string* extra) {
+                                std::string* extra, bool allow_other_threads) {
   CheckpointData d = read_checkpoint_file(path);
   const auto& h = d.header;
   // The measure phase may be lengthened or shortened on resume (more or
@@ -210,6 +212,7 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
     const auto here = io::case_to_json(spec_);
     stored_measure = stored.at("run").at("measure_time").get<double>();
     stored["run"]["measure_time"] = here["run"]["measure_time"];
+    stored["run"]["threads"] = here["run"]["threads"];  // the thread count is checked below
     if (stored != here)
       throw CheckpointError("checkpoint '" + path +
                             "' belongs to a different case: run without --resume, or use the "
@@ -220,6 +223,15 @@ void ShearCell::read_checkpoint(const std::string& path, std::vector<measure::Sa
       throw CheckpointError(fmt::format(
           "checkpoint '{}' holds {} particles; this case builds {} (bed {}, wall {})", path,
           d.particles.size(), counts_.total, counts_.bed, counts_.wall));
+    const int threads = h.at("threads").get<int>();
+    if (threads != omp_get_max_threads() && !allow_other_threads)
+      throw CheckpointError(fmt::format(
+          "checkpoint '{}' was written by a run on {} thread(s); this one has {}: a resume is "
+          "bitwise the uninterrupted run only on as many threads (set run.threads = {}), or allow "
+          "the change with --allow-thread-change (the summary then says the result is not "
+          "bitwise reproducible)",
+          path, threads, omp_get_max_threads(), threads));
+    checkpoint_threads_ = threads;
     time = h.at("time").get<double>();
     step_count = h.at("step_count").get<std::uint64_t>();
     const auto& w = h.at("wall_protocol");

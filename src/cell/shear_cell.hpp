@@ -62,11 +62,18 @@ class ShearCell {
   // Checkpoint: the whole state, so that a resumed run continues bitwise.
   // `extra`: opaque bytes stored after the samples (run_case's measurement
   // accumulators); read back into *extra if given. Reading refuses a
-  // damaged file, or one of another case (only run.measure_time may differ).
+  // damaged file, or one of another case (only run.measure_time and, see
+  // below, run.threads may differ).
   void write_checkpoint(const std::string& path, const std::vector<measure::Sample>& samples,
                         const std::string& extra = {}) const;
+  // A checkpoint written with another thread count than this process's
+  // (omp_get_max_threads) is refused unless `allow_other_threads`: the sums
+  // of the force sweep then go in another order, and the continued run is
+  // no longer bitwise the uninterrupted one.
   void read_checkpoint(const std::string& path, std::vector<measure::Sample>& samples,
-                       std::string* extra = nullptr);
+                       std::string* extra = nullptr, bool allow_other_threads = false);
+  // The thread count of the checkpoint read last (0: none read).
+  int checkpoint_threads() const { return checkpoint_threads_; }
 
   std::size_t intruder_index() const { return intruder_; }
   const control::WallProtocol& wall_protocol() const { return protocol_; }
@@ -87,6 +94,7 @@ class ShearCell {
   // Contact force and torque on the intruder at the last force evaluation.
   double ifx_ = 0, ify_ = 0, ifz_ = 0, ity_ = 0;
   double wall_fz_top_ = 0, wall_fz_bottom_ = 0, wall_fx_top_ = 0, wall_fx_bottom_ = 0;
+  int checkpoint_threads_ = 0;
 };
 
 }  // namespace granlift::cell

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cell/warnings.hpp"
 #include "stats/correlated_mean.hpp"
 #include "theory/granular_scaling.hpp"
 
@@ -133,6 +134,7 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                     {"bins_fitted", line.bins},
                     {"fit_range_abs_z", {z_in, z_out}}};
   }
+  j["warnings"] = run_warnings(j, perf);  // cell/warnings.hpp
   j["units"] = {{"lift", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
                 {"angular_velocity", "rad/s"}, {"time", "s"}, {"scaled", "-"},
                 {"drag_law", "-"}, {"derived.viscosity", "Pa s"}, {"derived.lift_scale", "N"},

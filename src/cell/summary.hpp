@@ -4,6 +4,7 @@
 // Zhang 2006), the paper's scaled forces, the drag law, the velocity
 // profile check and the run's performance. SI units throughout.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,8 @@ struct RunPerformance {
   double wall_seconds = 0;
   int threads = 0;
   bool resumed = false;
+  int checkpoint_threads = 0;            // threads of the checkpoint resumed from (0: none)
+  std::vector<std::string> implausible;  // plausibility findings run anyway
 };
 
 nlohmann::json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samples,

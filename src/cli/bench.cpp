@@ -159,7 +159,8 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
     } else {
       std::vector<measure::Sample> samples;
       try {
-        cell.read_checkpoint((std::filesystem::path(o->from) / "checkpoint.bin").string(), samples);
+        cell.read_checkpoint((std::filesystem::path(o->from) / "checkpoint.bin").string(), samples,
+                            nullptr, /*allow_other_threads=*/true);  // timing, not results
       } catch (const std::exception& e) {
         std::cerr << "granlift bench: --from " << o->from << ": " << e.what() << "\n";
         ctx.exit_code = 2;

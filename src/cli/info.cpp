@@ -9,6 +9,7 @@
 #include "cell/shear_cell.hpp"
 #include "cli/inputs.hpp"
 #include "cli/commands.hpp"
+#include "io/case_plausibility.hpp"
 
 namespace granlift::cli {
 
@@ -35,14 +36,9 @@ void add_info_command(CLI::App& app, CommandContext& ctx) {
     auto& sim = cell.sim();
     sim.setup();
     const double steps = static_cast<double>(cell.total_steps());
-    // Memory: particle arrays (~19 doubles + 4 bytes each); the contact list
-    // (partner, owner, candidate index, 24 B history) and its spare copy
-    // for the next selection; the candidates (partner, slot); the reference
-    // positions of both levels; per-thread force buffers.
-    const double pairs = static_cast<double>(sim.neighbors.pair_count());
-    const double candidates = static_cast<double>(sim.neighbors.candidate_pair_count());
-    const double mem = n.total * (19 * 8.0 + 7.0) + pairs * 2 * 36.0 + candidates * 8.0 +
-                       omp_get_max_threads() * n.total * 48.0 + 6 * n.total * 8.0;
+    const double mem = io::cell_memory_bytes(n.total, static_cast<double>(sim.neighbors.pair_count()),
+                                             static_cast<double>(sim.neighbors.candidate_pair_count()),
+                                             omp_get_max_threads());
     std::cout << fmt::format("case {}\n", o->case_path);
     std::cout << fmt::format("  particles          {} total: {} bed, {} wall, 1 intruder\n", n.total,
                              n.bed, n.wall);

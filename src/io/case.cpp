@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "io/case_limits.hpp"
 #include "io/suggest.hpp"
 
 namespace granlift::io {
@@ -210,13 +211,27 @@ std::string real_text(double v) {
   return s;
 }
 
+// A TOML basic string: quotes and backslashes escaped, control characters
+// (a NUL included, which would end a C string) as \uXXXX.
 std::string quote(std::string_view s) {
   std::string out = "\"";
   for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\u{:04X}", u);
+      continue;
+    }
     if (ch == '"' || ch == '\\') out += '\\';
     out += ch;
   }
   return out + "\"";
+}
+
+// A value as echoed in a message: at most kEchoChars characters of it.
+constexpr std::size_t kEchoChars = 60;
+std::string shortened(const std::string& s) {
+  if (s.size() <= kEchoChars) return s;
+  return fmt::format("{}... ({} characters)", s.substr(0, kEchoChars), s.size());
 }
 
 // A key's value as read from a file or a --set, before type conversion.
@@ -230,9 +245,9 @@ struct Raw {
     switch (type) {
       case Type::Integer: return std::to_string(i);
       case Type::Float: return real_text(f);
-      case Type::String: return quote(s);
+      case Type::String: return shortened(quote(s));
       case Type::Bool: return i ? "true" : "false";
-      case Type::Other: return s;
+      case Type::Other: return shortened(s);
     }
     return s;
   }
@@ -287,6 +302,8 @@ Value convert(const KeyDef& k, const Raw& r) {
       bad(key, r.repr(), fmt::format("must be a number ({})", k.comment));
     case Kind::Integer:
       if (r.type == Raw::Type::Integer) {
+        // Shown as given: a negative seed is not echoed as its unsigned wrap.
+        if (k.name == "seed" && r.i < 0) bad(key, r.repr(), "must be an integer in [0, 2^63)");
         if (k.name == "threads" &&
             (r.i < std::numeric_limits<int>::min() || r.i > std::numeric_limits<int>::max()))
           bad(key, r.repr(), "must be an integer >= 0 (0 = all cores)");
@@ -360,7 +377,7 @@ std::string trim(std::string_view s) {
 }
 
 void apply_override(const std::string& expr, Entries& out) {
-  const std::string origin = fmt::format("--set {}", expr);
+  const std::string origin = fmt::format("--set {}", shortened(expr));
   const auto eq = expr.find('=');
   if (eq == std::string::npos)
     throw CaseError(fmt::format("{}: expected section.key=value (e.g. flow.pressure=500)", origin));
@@ -576,17 +593,32 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& source,
 }
 
 CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  // Only a regular file of a case's size is read: a device (/dev/zero) or a
+  // FIFO would be read forever or wait forever.
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
+  const auto st = fs::status(path, ec);
+  if (!fs::exists(st))
     throw CaseError(fmt::format("cannot read case file '{}': no such file", path));
-  if (std::filesystem::is_directory(path, ec))
+  if (fs::is_directory(st))
     throw CaseError(fmt::format("cannot read case file '{}': it is a directory", path));
+  if (!fs::is_regular_file(st))
+    throw CaseError(fmt::format("cannot read case file '{}': not a regular file (a device, FIFO or "
+                                "socket); give a TOML file",
+                                path));
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw CaseError(fmt::format("cannot read case file '{}': {}", path, ec.message()));
+  if (size > limits::kMaxCaseFileBytes)
+    throw CaseError(fmt::format("cannot read case file '{}': {} bytes, more than a case file's "
+                                "limit of {} bytes",
+                                path, size, limits::kMaxCaseFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(fmt::format("cannot read case file '{}': cannot open it", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw CaseError(fmt::format("cannot read case file '{}': read error", path));
-  return parse_case(ss.str(), path, overrides);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (in.bad() || in.gcount() != static_cast<std::streamsize>(size))
+    throw CaseError(fmt::format("cannot read case file '{}': read error", path));
+  return parse_case(text, path, overrides);
 }
 
 void validate_case(const CaseSpec& c) {

@@ -203,7 +203,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   };
   auto report_end = [&](const Job& job, double secs) {
     ++finished;
-    remaining_cost -= job.cost;
+    remaining_cost = std::max(0.0, remaining_cost - job.cost);  // never negative by round-off
     progress << fmt::format("[sweep] {}/{} done ({} skipped, {} failed), {} running, {} queued; "
                             "{} took {}; ETA {}\n",
                             rep.skipped + finished, rep.total, rep.skipped, rep.failed.size(),
