@@ -592,33 +592,35 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& source,
   return from_entries(entries, source);
 }
 
-CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides) {
-  // Only a regular file of a case's size is read: a device (/dev/zero) or a
-  // FIFO would be read forever or wait forever.
+std::string read_input_file(const std::string& path, const std::string& what) {
+  // Only a regular file of an input's size is read: a device (/dev/zero) or
+  // a FIFO would be read forever or wait forever.
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto st = fs::status(path, ec);
-  if (!fs::exists(st))
-    throw CaseError(fmt::format("cannot read case file '{}': no such file", path));
+  if (!fs::exists(st)) throw CaseError(fmt::format("cannot read {} '{}': no such file", what, path));
   if (fs::is_directory(st))
-    throw CaseError(fmt::format("cannot read case file '{}': it is a directory", path));
+    throw CaseError(fmt::format("cannot read {} '{}': it is a directory", what, path));
   if (!fs::is_regular_file(st))
-    throw CaseError(fmt::format("cannot read case file '{}': not a regular file (a device, FIFO or "
+    throw CaseError(fmt::format("cannot read {} '{}': not a regular file (a device, FIFO or "
                                 "socket); give a TOML file",
-                                path));
+                                what, path));
   const auto size = fs::file_size(path, ec);
-  if (ec) throw CaseError(fmt::format("cannot read case file '{}': {}", path, ec.message()));
+  if (ec) throw CaseError(fmt::format("cannot read {} '{}': {}", what, path, ec.message()));
   if (size > limits::kMaxCaseFileBytes)
-    throw CaseError(fmt::format("cannot read case file '{}': {} bytes, more than a case file's "
-                                "limit of {} bytes",
-                                path, size, limits::kMaxCaseFileBytes));
+    throw CaseError(fmt::format("cannot read {} '{}': {} bytes, more than the limit of {} bytes",
+                                what, path, size, limits::kMaxCaseFileBytes));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CaseError(fmt::format("cannot read case file '{}': cannot open it", path));
+  if (!in) throw CaseError(fmt::format("cannot read {} '{}': cannot open it", what, path));
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   if (in.bad() || in.gcount() != static_cast<std::streamsize>(size))
-    throw CaseError(fmt::format("cannot read case file '{}': read error", path));
-  return parse_case(text, path, overrides);
+    throw CaseError(fmt::format("cannot read {} '{}': read error", what, path));
+  return text;
+}
+
+CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_case(read_input_file(path, "case file"), path, overrides);
 }
 
 void validate_case(const CaseSpec& c) {

@@ -107,6 +107,9 @@ struct CaseError : std::runtime_error {
 // unreadable file, TOML syntax, unknown section/key (with "did you mean"),
 // wrong type, out-of-range value, inconsistent combination.
 CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+// The text of an input file (a case or a study): a regular file of at most
+// limits::kMaxCaseFileBytes, else CaseError naming `what` and the path.
+std::string read_input_file(const std::string& path, const std::string& what);
 // The same from TOML text; `source` names it in error messages.
 CaseSpec parse_case(const std::string& toml_text, const std::string& source,
                     const std::vector<std::string>& overrides = {});

@@ -18,7 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kLockName = ".granlift.lock";
 // What run_case and the measurements write (cell/run_case.cpp,
 // measure/microstructure.cpp).
 constexpr const char* kOutputs[] = {"checkpoint.bin",  "summary.json",  "timeseries.csv",
@@ -45,11 +44,11 @@ std::string read_text(const fs::path& p) {
 
 }  // namespace
 
-OutDirLock::OutDirLock(const std::string& dir) {
+OutDirLock::OutDirLock(const std::string& dir, const std::string& lock_name, const std::string& holder) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw OutDirError(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
-  const std::string path = (fs::path(dir) / kLockName).string();
+  const std::string path = (fs::path(dir) / lock_name).string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw OutDirError(fmt::format("cannot lock output directory '{}': {}", dir, std::strerror(errno)));
@@ -62,9 +61,9 @@ OutDirLock::OutDirLock(const std::string& dir) {
     if (err == EWOULDBLOCK) {
       const std::string pid = got > 0 ? std::string(buf, static_cast<std::size_t>(got)) : "?";
       throw OutDirError(fmt::format(
-          "output directory '{}' is in use by another granlift run (pid {}): give another --out, "
+          "'{}' is locked: another {} is running in it (pid {}, it holds {}): give another --out, "
           "or wait until it ends",
-          dir, pid.substr(0, pid.find('\n'))));
+          dir, holder, pid.substr(0, pid.find('\n')), path));
     }
     throw OutDirError(fmt::format("cannot lock output directory '{}': {}", dir, std::strerror(err)));
   }

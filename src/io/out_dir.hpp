@@ -2,6 +2,7 @@
 // A run's output directory: locked for the run's lifetime (an advisory
 // flock(2) on DIR/.granlift.lock, released by the kernel when the process
 // ends, however it ends), and owned by one case (DIR/case.resolved.toml).
+// A sweep locks its study directory the same way (DIR/.sweep.lock).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -16,11 +17,15 @@ struct OutDirError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The lock of a directory (DIR/`lock_name`), held by one `holder` ("granlift
+// run", "granlift sweep") at a time. O_CLOEXEC: children do not inherit it,
+// or an orphaned child would keep the directory locked.
 class OutDirLock {
  public:
   // Creates `dir` if needed and locks it; throws OutDirError naming the
   // directory and the process that holds it.
-  explicit OutDirLock(const std::string& dir);
+  explicit OutDirLock(const std::string& dir, const std::string& lock_name = ".granlift.lock",
+                      const std::string& holder = "granlift run");
   ~OutDirLock();
   OutDirLock(const OutDirLock&) = delete;
   OutDirLock& operator=(const OutDirLock&) = delete;

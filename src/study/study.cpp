@@ -157,15 +157,13 @@ Study parse_study(const std::string& text, const std::string& source, const fs::
 }
 
 Study load_study(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec) || fs::is_directory(path, ec))
-    throw StudyError(fmt::format("cannot read study file '{}': {}", path.string(),
-                                 fs::exists(path, ec) ? "it is a directory" : "no such file"));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError(fmt::format("cannot read study file '{}'", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Study s = parse_study(ss.str(), path.string(), path.parent_path());
+  std::string text;
+  try {
+    text = io::read_input_file(path.string(), "study file");
+  } catch (const io::CaseError& e) {
+    throw StudyError(e.what());
+  }
+  Study s = parse_study(text, path.string(), path.parent_path());
   s.source = path;
   return s;
 }

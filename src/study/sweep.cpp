@@ -2,9 +2,7 @@
 // the directory lock.
 #include "study/sweep.hpp"
 
-#include <fcntl.h>
 #include <sched.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <cstring>
 #include <ctime>
 #include <deque>
+#include <memory>
 #include <fstream>
 #include <ostream>
 #include <thread>
@@ -23,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
+#include "io/out_dir.hpp"
 #include "study/process.hpp"
 
 namespace granlift::study {
@@ -38,28 +38,6 @@ std::string now_text() {
   return buf;
 }
 
-// Holds DIR/.sweep.lock for the life of one sweep so that two sweeps never
-// run the same cases at once. O_CLOEXEC: the children must not inherit it,
-// or an orphaned run would keep the directory locked.
-class DirLock {
- public:
-  explicit DirLock(const fs::path& dir) {
-    const auto p = (dir / ".sweep.lock").string();
-    fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
-                                   dir.string(), p));
-    }
-  }
-  ~DirLock() { ::close(fd_); }
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 std::string case_file_text(const Study& study, const StudyCase& sc, int threads) {
   io::CaseSpec spec = sc.spec;
@@ -139,7 +117,15 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   std::error_code ec;
   fs::create_directories(opt.out / "cases", ec);
   if (ec) throw StudyError(fmt::format("cannot create '{}': {}", (opt.out / "cases").string(), ec.message()));
-  DirLock lock(opt.out);
+  // DIR/.sweep.lock for the life of the sweep: two sweeps never run the
+  // same cases at once.
+  const auto lock = [&] {
+    try {
+      return std::make_unique<io::OutDirLock>(opt.out.string(), ".sweep.lock", "granlift sweep");
+    } catch (const io::OutDirError& e) {
+      throw StudyError(e.what());
+    }
+  }();
   const int cores = opt.total_cores > 0 ? opt.total_cores : available_cores();
   const fs::path runner = opt.runner.empty() ? default_runner() : opt.runner;
   // A missing runner would fail every case the same way; say it once.

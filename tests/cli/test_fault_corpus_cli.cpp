@@ -87,7 +87,8 @@ TEST(FaultCorpusCli, BadAndAbsurdInputsAreRefusedBeforeAStepNamingTheNumber) {
       {run + "--set intruder.motion=\"x\"", "must be one of"},
       {"run /dev/zero --out " + d.out(), "not a regular file"},
       {"run " + (d.path / "fifo.toml").string() + " --out " + d.out(), "not a regular file"},
-      {"run " + (d.path / "big.toml").string() + " --out " + d.out(), "limit of"},
+      {"run " + (d.path / "big.toml").string() + " --out " + d.out(), "more than the limit of"},
+      {"sweep /dev/zero --out " + d.out("s"), "cannot read study file '/dev/zero': not a regular file"},
       {"run " + d.path.string() + " --out " + d.out(), "is a directory"},
       {"runn", "did you mean 'run'"},
       {"reprot", "did you mean 'report'"},
@@ -179,7 +180,7 @@ TEST(FaultCorpusCli, AnOutDirIsLockedWhileARunHoldsItAndOwnedByItsCase) {
     ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
     const auto r = cli_run("run " + d.tiny() + " --quiet --out " + d.out());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_HAS(r.out, "in use by another granlift run (pid 4242)");
+    EXPECT_HAS(r.out, "another granlift run is running in it (pid 4242");
     ::close(fd);
   }
   ASSERT_EQ(cli_run("run " + d.tiny() + " --quiet --out " + d.out()).rc, 0);
