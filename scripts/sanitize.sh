@@ -3,7 +3,8 @@
 # build-asan/, apart from the Release build) of the core unit tests, the
 # fault corpus and the granlift binary; runs them and a tiny case. Any
 # finding aborts with a non-zero exit. Run after scripts/setup.sh (the
-# packages). About 10 minutes on 2 cores, most of it compiling.
+# packages). Most of its time is compiling the tree (without the fluid
+# solver and the benchmarks) at -O1; the tests take a few minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"
