@@ -105,6 +105,7 @@ class Reader {
  private:
   void take(void* out, std::size_t n, const std::string& name) {
     if (n > static_cast<std::size_t>(end_ - p_)) fail(fmt::format("record '{}' is cut short", name));
+    if (n == 0) return;  // an empty record's vector has no storage: memcpy(nullptr, ., 0) is UB
     std::memcpy(out, p_, n);
     p_ += n;
   }
