@@ -6,7 +6,11 @@
 #include <iostream>
 #include <memory>
 
+#include "cell/checkpoint.hpp"
+#include "cell/health.hpp"
 #include "cell/run_case.hpp"
+#include "io/case_plausibility.hpp"
+#include "io/out_dir.hpp"
 #include "cli/inputs.hpp"
 #include "cli/commands.hpp"
 
@@ -49,19 +53,7 @@ std::string fmt_summary(const nlohmann::json& j) {
                    j["particles"]["total"].get<std::size_t>(),
                    j["performance"]["particle_steps_per_second"].get<double>(),
                    j["performance"]["threads"].get<int>(), j["performance"]["wall_seconds"].get<double>());
-  const auto& parts = j["particles"];
-  if (parts.contains("bed_beyond_walls") && parts["bed_beyond_walls"].get<std::size_t>() > 0)
-    s += fmt::format("  warning: {} bed particle(s) leaked through the rough walls by the end "
-                     "(particles.bed_beyond_walls in summary.json)\n",
-                     parts["bed_beyond_walls"].get<std::size_t>());
-  const auto& check = j["measure"]["wall_pressure_check"];
-  if (check.is_object() && !check["within"].get<bool>())
-    s += fmt::format("  warning: the fixed-volume wall pressure is {:+.1f} % off P0, beyond "
-                     "max(1 %, 2 SE) = {:.1f} % (SE of the measure phase and of the gap selection): its forces scaled by P0 and by the measured "
-                     "pressure differ (scaled.lift_by_wall_pressure); phases shorter than the bed's "
-                     "compaction (about 1 s) leave it low (docs/shear-cell.md)\n",
-                     100.0 * check["relative_deviation"].get<double>(),
-                     100.0 * check["tolerance"].get<double>());
+  for (const auto& w : j["warnings"]) s += "  warning: " + w["text"].get<std::string>() + "\n";
   return s;
 }
 }  // namespace
@@ -70,7 +62,8 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
   struct Opts {
     std::string case_path, out;
     std::vector<std::string> sets;
-    bool resume = false, quiet = false;
+    bool resume = false, quiet = false, clean = false, allow_thread_change = false,
+         allow_implausible = false;
     std::vector<int> decomposition{1, 1, 0};
   };
   auto o = std::make_shared<Opts>();
@@ -87,10 +80,36 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       ->delimiter(',')
       ->expected(3)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--clean", o->clean,
+                "remove the run outputs of another case from DIR first (else such a DIR is refused)");
+  cmd->add_flag("--allow-thread-change", o->allow_thread_change,
+                "with --resume, accept a checkpoint written on another thread count (the result is "
+                "then not bitwise reproducible; the summary says so)");
+  cmd->add_flag("--allow-implausible", o->allow_implausible,
+                "run a case that fails the physical plausibility check (its summary lists the "
+                "findings as warnings)");
   cmd->callback([o, &ctx]() {
     const auto loaded = load_case_or_report("run", o->case_path, o->sets, ctx);
     if (!loaded) return;
     const io::CaseSpec& c = *loaded;
+    cell::RunOptions options;
+    options.resume = o->resume;
+    options.clean = o->clean;
+    options.allow_thread_change = o->allow_thread_change;
+    const auto findings = io::plausibility_findings(c);
+    if (!findings.empty() && !o->allow_implausible) {
+      try {
+        io::check_plausibility(c);
+      } catch (const io::CaseError& e) {
+        std::cerr << "granlift run: " << e.what() << "\n";
+      }
+      ctx.exit_code = 2;
+      return;
+    }
+    for (const auto& f : findings) {
+      std::cerr << "granlift run: warning: " << f.message << "\n";
+      options.implausible.push_back(f.message);
+    }
     const bool tty = isatty(2);
     auto progress = [tty](const std::string& line) {
       if (tty) std::cerr << "\r" << line << "\x1b[K" << std::flush;
@@ -98,6 +117,26 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
     };
     const auto report = o->quiet ? std::function<void(const std::string&)>() : progress;
     nlohmann::json j;
+    // The exit status of a failed run: 3 when its health checks stopped
+    // it (no summary; the last checkpoint is healthy), 2 for bad input
+    // found late (the directory, the case, the checkpoint to resume).
+    auto failure = [&](const std::exception& e) -> int {
+      if (tty && !o->quiet) std::cerr << "\n";
+      if (dynamic_cast<const cell::HealthError*>(&e)) {
+        std::cerr << "granlift run: the run failed: " << e.what()
+                  << "\nno summary written; the last checkpoint (if any) in " << o->out
+                  << " is of the last healthy state\n";
+        return 3;
+      }
+      if (dynamic_cast<const cell::CheckpointError*>(&e))
+        std::cerr << "granlift run: --resume: " << e.what() << "\n";
+      else
+        std::cerr << "granlift run: " << e.what() << "\n";
+      return dynamic_cast<const io::OutDirError*>(&e) || dynamic_cast<const io::CaseError*>(&e) ||
+                     dynamic_cast<const cell::CheckpointError*>(&e)
+                 ? 2
+                 : 1;
+    };
 #ifdef GRANLIFT_HAVE_MPI
     const bool under_mpi = launched_ranks() > 1 || std::getenv("OMPI_COMM_WORLD_SIZE");
 #else
@@ -118,11 +157,11 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
         return;
       }
       try {
-        j = cell::run_case(c, o->out, o->resume, mpi.rank() == 0 ? report : nullptr, domain.get());
+        j = cell::run_case(c, o->out, options, mpi.rank() == 0 ? report : nullptr, domain.get());
       } catch (const std::exception& e) {
-        std::cerr << "granlift run (rank " << mpi.rank() << " of " << mpi.size() << "): error: "
-                  << e.what() << "\n";
-        mpi.abort(1);
+        // One rank's failure ends them all: the others wait in collectives.
+        std::cerr << "(rank " << mpi.rank() << " of " << mpi.size() << ") ";
+        mpi.abort(failure(e));
       }
       if (mpi.rank() != 0) {
         ctx.exit_code = 0;
@@ -136,7 +175,21 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
       return;
 #endif
     } else {
-      j = cell::run_case(c, o->out, o->resume, report);
+      try {
+        j = cell::run_case(c, o->out, options, report);
+      } catch (const cell::HealthError& e) {
+        ctx.exit_code = failure(e);
+        return;
+      } catch (const io::OutDirError& e) {
+        ctx.exit_code = failure(e);
+        return;
+      } catch (const io::CaseError& e) {
+        ctx.exit_code = failure(e);
+        return;
+      } catch (const cell::CheckpointError& e) {
+        ctx.exit_code = failure(e);
+        return;
+      }
     }
     if (tty && !o->quiet) std::cerr << "\n";
     std::cerr << fmt_summary(j) << "results: " << o->out << "/summary.json, " << o->out

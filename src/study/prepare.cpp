@@ -154,7 +154,7 @@ PrepareReport prepare_study(const Study& study, const PrepareOptions& opt) {
   fs::create_directories(dir / "cases", ec);
   if (!ec) fs::create_directories(dir / "slurm", ec);  // sbatch does not create --output's folder
   if (ec) throw StudyError(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
-  DirLock lock(dir);
+  const auto lock = lock_study_dir(dir);
   write_study_json(study, dir);
 
   PrepareReport rep;

@@ -2,9 +2,7 @@
 // the directory lock.
 #include "study/sweep.hpp"
 
-#include <fcntl.h>
 #include <sched.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <cstring>
 #include <ctime>
 #include <deque>
+#include <memory>
 #include <fstream>
 #include <ostream>
 #include <thread>
@@ -23,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
+#include "io/out_dir.hpp"
 #include "study/process.hpp"
 
 namespace granlift::study {
@@ -75,20 +75,13 @@ int lock_case(const fs::path& dir) {
 
 }  // namespace
 
-// O_CLOEXEC: the runs must not inherit the lock, or an orphaned run would
-// keep the directory locked.
-DirLock::DirLock(const fs::path& dir) {
-  const auto p = (dir / ".sweep.lock").string();
-  fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw StudyError(fmt::format("cannot create '{}': {}", p, std::strerror(errno)));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    throw StudyError(fmt::format("another granlift sweep is running in '{}' (it holds {})",
-                                 dir.string(), p));
+std::unique_ptr<io::OutDirLock> lock_study_dir(const fs::path& dir) {
+  try {
+    return std::make_unique<io::OutDirLock>(dir.string(), ".sweep.lock", "granlift sweep");
+  } catch (const io::OutDirError& e) {
+    throw StudyError(e.what());
   }
 }
-
-DirLock::~DirLock() { ::close(fd_); }
 
 std::string case_file_text(const Study& study, const StudyCase& sc, int threads) {
   io::CaseSpec spec = sc.spec;
@@ -156,7 +149,9 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   std::error_code ec;
   fs::create_directories(opt.out / "cases", ec);
   if (ec) throw StudyError(fmt::format("cannot create '{}': {}", (opt.out / "cases").string(), ec.message()));
-  DirLock lock(opt.out);
+  // DIR/.sweep.lock for the life of the sweep: two sweeps never run the
+  // same cases at once.
+  const auto lock = lock_study_dir(opt.out);
   const int cores = opt.total_cores > 0 ? opt.total_cores : available_cores();
   const fs::path runner = opt.runner.empty() ? default_runner() : opt.runner;
   // A missing runner would fail every case the same way; say it once.
@@ -226,7 +221,7 @@ SweepReport run_sweep(const Study& study, const SweepOptions& opt, std::ostream&
   };
   auto report_end = [&](const Job& job, double secs) {
     ++finished;
-    remaining_cost -= job.cost;
+    remaining_cost = std::max(0.0, remaining_cost - job.cost);  // never negative by round-off
     progress << fmt::format("[sweep] {}/{} done ({} skipped, {} failed), {} running, {} queued; "
                             "{} took {}; ETA {}\n",
                             rep.skipped + finished, rep.total, rep.skipped, rep.failed.size(),

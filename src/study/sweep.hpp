@@ -5,10 +5,12 @@
 // summary.json, failed.txt).
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "io/out_dir.hpp"
 #include "study/cost.hpp"
 #include "study/study.hpp"
 
@@ -24,18 +26,10 @@ inline constexpr const char* kCheckpointFile = "checkpoint.bin";  // resumable
 inline constexpr const char* kFailedFile = "failed.txt";        // the last run failed
 inline constexpr const char* kRunLockFile = ".run.lock";        // flock'ed while a run of it is on
 
-// Holds DIR/.sweep.lock while one sweep (or --prepare) uses DIR, so that two
-// never write the same cases at once. Throws StudyError when another holds it.
-class DirLock {
- public:
-  explicit DirLock(const std::filesystem::path& dir);
-  ~DirLock();
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
+// Locks DIR/.sweep.lock while one sweep (or --prepare) uses DIR, so that two
+// never write the same cases at once (io/out_dir.hpp). Throws StudyError
+// when another holds it.
+std::unique_ptr<io::OutDirLock> lock_study_dir(const std::filesystem::path& dir);
 
 // DIR/cases/<name>/case.toml: the resolved case with run.threads = `threads`,
 // headed by comments naming the study, groups, base case and overrides.

@@ -302,7 +302,7 @@ TEST(Prepare, RefusesWhatSlurmCannotTakeAndALockedDirectory) {
   EXPECT_THROW(st::prepare_study(study_of(1), options(dir / "o", runner, 0)), st::StudyError);
   EXPECT_THROW(st::prepare_study(study_of(1), options(dir / "o", dir / "missing-runner")), st::StudyError);
   fs::create_directories(dir / "held");
-  st::DirLock held(dir / "held");  // a sweep running there
+  const auto held = st::lock_study_dir(dir / "held");  // a sweep running there
   try {
     st::prepare_study(study_of(1), options(dir / "held", runner));
     FAIL() << "no error";
