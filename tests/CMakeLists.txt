@@ -60,6 +60,8 @@ if(GRANLIFT_MPI)
              COMMAND ${GRANLIFT_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_parallel>)
     set_tests_properties(parallel.domain.ranks_${ranks} PROPERTIES
       ENVIRONMENT "${GRANLIFT_MPI_ENV}" LABELS parallel PROCESSORS ${ranks} TIMEOUT 900)
+  endforeach()
+endif()
 
 # The python tests (tests/python, pytest from Debian's python3-pytest): the
 # CSV rule on real runs, the python module, the install tree and the
