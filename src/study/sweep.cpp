@@ -2,7 +2,9 @@
 // the directory lock.
 #include "study/sweep.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
