@@ -10,14 +10,30 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(GRANLIFT_NATIVE "Tune for the build machine (-march=native); OFF for a portable binary" ON)
+# Portable by default: the program is built for GRANLIFT_BASELINE_ARCH and
+# its hot kernel also for wider instruction sets, chosen when it starts
+# (src/contact/pair_sweep.hpp). GRANLIFT_NATIVE builds everything, the
+# kernel included, for the build machine alone.
+option(GRANLIFT_NATIVE "Build for the build machine only (-march=native, one kernel)" OFF)
+set(GRANLIFT_BASELINE_ARCH "x86-64-v2" CACHE STRING
+    "x86-64: the -march of the portable build (the kernel adds x86-64-v3 and -v4)")
 option(GRANLIFT_TESTS "Build the GoogleTest suite" ON)
 option(GRANLIFT_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(GRANLIFT_FLUID "Build the Navier-Stokes fluid solver (needs UMFPACK)" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(GRANLIFT_X86_64 OFF)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(GRANLIFT_X86_64 ON)
+endif()
 if(GRANLIFT_NATIVE)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+  set(GRANLIFT_GENERIC_ISA "native")
+elseif(GRANLIFT_X86_64 AND GRANLIFT_BASELINE_ARCH)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=${GRANLIFT_BASELINE_ARCH}>)
+  set(GRANLIFT_GENERIC_ISA "${GRANLIFT_BASELINE_ARCH}")
+else()
+  set(GRANLIFT_GENERIC_ISA "${CMAKE_SYSTEM_PROCESSOR}")
 endif()
 # No -ffast-math: the fast kernels are held to the reference to round-off.
 add_compile_options(-Wall -Wextra -fno-math-errno)

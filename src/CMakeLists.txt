@@ -22,16 +22,46 @@ granlift_part(core)
 granlift_part(stats)
 granlift_part(theory)
 granlift_part(contact DEPS granlift_core granlift_neighbor)
-# The vectorised contact law reads particle data by index. GCC 12 tunes
-# unknown AMD CPUs (Zen 4/5) as znver3 and then uses AVX-512 gather
-# instructions, which measured slower here than element loads (docs/performance.md).
+# The bulk pair sweep (src/contact/kernels/pair_sweep.cpp), once per
+# instruction set: "generic" with the build's flags, and in a portable x86-64
+# build also "avx2" (x86-64-v3) and "avx512" (x86-64-v4); the program takes
+# the widest the CPU runs (contact/pair_sweep.hpp). -fno-trapping-math lets
+# GCC evaluate both sides of the law's branches and select (no trap is
+# enabled, so no result changes): without it the law vectorises only where
+# AVX-512 masks can guard the branches, and runs scalar on AVX2.
+# In the portable build -ffp-contract=off: no fused multiply-adds, which the
+# baseline lacks, so that every kernel rounds as the baseline code and the
+# reference do (the same bits on every CPU; docs/engine.md). GCC 12
+# tunes unknown AMD CPUs (Zen 4/5) as znver3 and then uses AVX-512 gather
+# instructions, which measured slower here than element loads
+# (docs/engine.md): GRANLIFT_NO_GATHER turns them off.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts"
                         GRANLIFT_CXX_NO_GATHER)
 option(GRANLIFT_NO_GATHER "Build the contact kernel without gather instructions" ON)
-if(GRANLIFT_NATIVE AND GRANLIFT_NO_GATHER AND GRANLIFT_CXX_NO_GATHER)
-  set_source_files_properties(contact/pair_forces.cpp PROPERTIES COMPILE_OPTIONS
-    "-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts")
+set(kernel_flags -fno-trapping-math)
+if(NOT GRANLIFT_NATIVE)
+  list(APPEND kernel_flags -ffp-contract=off)
+endif()
+if(GRANLIFT_NO_GATHER AND GRANLIFT_CXX_NO_GATHER)
+  list(APPEND kernel_flags "-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts")
+endif()
+function(granlift_kernel ns)
+  add_library(granlift_kernel_${ns} OBJECT contact/kernels/pair_sweep.cpp)
+  target_include_directories(granlift_kernel_${ns} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(granlift_kernel_${ns} PRIVATE GRANLIFT_KERNEL_NS=${ns})
+  target_compile_options(granlift_kernel_${ns} PRIVATE ${kernel_flags} ${ARGN})
+  target_sources(granlift_contact PRIVATE $<TARGET_OBJECTS:granlift_kernel_${ns}>)
+  set_property(GLOBAL APPEND PROPERTY GRANLIFT_KERNELS granlift_kernel_${ns})
+endfunction()
+granlift_kernel(generic)
+target_compile_definitions(granlift_contact PRIVATE
+                           GRANLIFT_KERNEL_GENERIC_ISA="${GRANLIFT_GENERIC_ISA}")
+check_cxx_compiler_flag("-march=x86-64-v4" GRANLIFT_CXX_X86_64_V4)
+if(GRANLIFT_X86_64 AND NOT GRANLIFT_NATIVE AND GRANLIFT_CXX_X86_64_V4)
+  granlift_kernel(avx2 -march=x86-64-v3)
+  granlift_kernel(avx512 -march=x86-64-v4)
+  target_compile_definitions(granlift_contact PRIVATE GRANLIFT_KERNEL_AVX2 GRANLIFT_KERNEL_AVX512)
 endif()
 granlift_part(neighbor DEPS granlift_core)
 granlift_part(integrate DEPS granlift_core granlift_contact granlift_neighbor)

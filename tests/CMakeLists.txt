@@ -25,3 +25,12 @@ foreach(part ${parts})
     gtest_discover_tests(test_${part} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${part})
   endif()
 endforeach()
+# Each contact-sweep kernel keeps its code to itself (tests/contact/kernel_symbols.cmake).
+get_property(kernels GLOBAL PROPERTY GRANLIFT_KERNELS)
+foreach(k IN LISTS kernels)
+  string(REPLACE "granlift_kernel_" "" ns "${k}")
+  add_test(NAME kernel_symbols_${ns}
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DNAMESPACE=${ns}
+                   "-DOBJECTS=$<TARGET_OBJECTS:${k}>" -P ${CMAKE_CURRENT_SOURCE_DIR}/contact/kernel_symbols.cmake)
+  set_tests_properties(kernel_symbols_${ns} PROPERTIES LABELS contact)
+endforeach()

@@ -120,6 +120,8 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                       {"resumed", perf.resumed},
                       {"neighbor_builds", sim.neighbors.builds()},
                       {"contact_list_selections", sim.neighbors.selections()}};
+  // The contact-sweep kernel that ran (contact/pair_sweep.hpp).
+  j["engine"]["kernel"] = sim.contact_forces.kernel().name;
   {
     // The linear profile away from the intruder (|z| > exclusion radius) and
     // the walls (4 d): slope vs gamma0, zero vs -u0/gamma0.

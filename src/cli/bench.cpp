@@ -62,35 +62,73 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
   const double g = c.flow.shear_rate, u0 = c.u0();
   const double rex = c.controller.exclusion_radius * sc.d_i;
   const auto& m = c.material;
-  std::ofstream f(fs::path(dir) / "in.shear");
-  f << "# The granlift shear cell (He et al., JFM) in LIGGGHTS 3.8, same state as granlift bench.\n";
-  f << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
-       "communicate single vel yes\nunits si\nprocessors * * *\n";
-  f << "read_data data.lmp\n";
-  f << fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", skin);
-  f << fmt::format("fix m1 all property/global youngsModulus peratomtype {0} {0} {0} {0}\n", m.youngs_modulus);
-  f << fmt::format("fix m2 all property/global poissonsRatio peratomtype {0} {0} {0} {0}\n", m.poisson_ratio);
-  f << "fix m3 all property/global coefficientRestitution peratomtypepair 4";
-  for (int k = 0; k < 16; ++k) f << " " << m.restitution;
-  f << "\nfix m4 all property/global coefficientFriction peratomtypepair 4";
-  for (int k = 0; k < 16; ++k) f << " " << m.friction;
-  f << "\npair_style gran model hertz tangential history\npair_coeff * *\n";
-  f << fmt::format("timestep {:.17g}\n", sim.dt);
-  f << "group bed type 1\ngroup walltop type 2\ngroup wallbot type 3\ngroup intruder type 4\n"
-       "group frozen type 2 3 4\n";
-  // Frozen particles are infinitely heavy in m*, as in granlift (LIGGGHTS pair_gran_base.h: m* = m_other).
-  f << "fix frz frozen freeze\n";
-  f << fmt::format("fix mvt walltop move linear {:.17g} 0.0 0.0\n", g * ztop + u0);
-  f << fmt::format("fix mvb wallbot move linear {:.17g} 0.0 0.0\n", -g * ztop + u0);
-  f << "fix integr bed nve/sphere\n";
+  // What both scripts share after the contact model: groups, the frozen
+  // bodies, the walls' motion, the integrator, the controller, the runs.
+  std::string motion = fmt::format("timestep {:.17g}\n", sim.dt);
+  motion += "group bed type 1\ngroup walltop type 2\ngroup wallbot type 3\ngroup intruder type 4\n"
+            "group frozen type 2 3 4\n";
+  // Frozen particles are infinitely heavy in m*, as in granlift (LIGGGHTS
+  // pair_gran_base.h: m* = m_other; LAMMPS pair_granular.cpp the same).
+  motion += "fix frz frozen freeze\n";
+  motion += fmt::format("fix mvt walltop move linear {:.17g} 0.0 0.0\n", g * ztop + u0);
+  motion += fmt::format("fix mvb wallbot move linear {:.17g} 0.0 0.0\n", -g * ztop + u0);
+  motion += "fix integr bed nve/sphere\n";
   // The streamwise stabilising force K_s (gamma0 z + u0 - u) outside r_excl.
-  f << fmt::format("variable ks equal {:.17g}\nvariable g equal {:.17g}\nvariable u0 equal {:.17g}\n"
-                   "variable rex2 equal {:.17g}\n",
-                   sc.controller_gain, g, u0, rex * rex);
-  f << "variable fxc atom v_ks*(v_g*z+v_u0-vx)*((x*x+y*y+z*z)>v_rex2)\n";
-  f << "fix ctl bed addforce v_fxc 0.0 0.0\n";
-  f << "thermo 1000\nrun 0\n";
-  for (int r = 0; r < repeats; ++r) f << "run " << steps << "\n";
+  motion += fmt::format("variable ks equal {:.17g}\nvariable g equal {:.17g}\nvariable u0 equal {:.17g}\n"
+                        "variable rex2 equal {:.17g}\n",
+                        sc.controller_gain, g, u0, rex * rex);
+  motion += "variable fxc atom v_ks*(v_g*z+v_u0-vx)*((x*x+y*y+z*z)>v_rex2)\n";
+  motion += "fix ctl bed addforce v_fxc 0.0 0.0\n";
+  motion += "thermo 1000\nrun 0\n";
+  for (int r = 0; r < repeats; ++r) motion += fmt::format("run {}\n", steps);
+  const std::string neighbor =
+      fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", skin);
+  {
+    std::ofstream f(fs::path(dir) / "in.shear");
+    f << "# The granlift shear cell (He et al., JFM) in LIGGGHTS 3.8, same state as granlift bench.\n";
+    f << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
+         "communicate single vel yes\nunits si\nprocessors * * *\n";
+    f << "read_data data.lmp\n" << neighbor;
+    f << fmt::format("fix m1 all property/global youngsModulus peratomtype {0} {0} {0} {0}\n", m.youngs_modulus);
+    f << fmt::format("fix m2 all property/global poissonsRatio peratomtype {0} {0} {0} {0}\n", m.poisson_ratio);
+    f << "fix m3 all property/global coefficientRestitution peratomtypepair 4";
+    for (int k = 0; k < 16; ++k) f << " " << m.restitution;
+    f << "\nfix m4 all property/global coefficientFriction peratomtypepair 4";
+    for (int k = 0; k < 16; ++k) f << " " << m.friction;
+    f << "\npair_style gran model hertz tangential history\npair_coeff * *\n" << motion;
+  }
+  // LAMMPS (29 Sep 2021, Debian `lammps`): pair_style granular with
+  // hertz/material (the same Y* = Y/(2(1-nu^2)) and 4/3 Y* sqrt(R* delta)),
+  // mindlin (k_t = 8 G* sqrt(R* delta) times the accumulated tangential
+  // displacement, as LIGGGHTS' history; LAMMPS keeps the projected
+  // displacement's magnitude) and Tsuji damping, eta_n = alpha(e')
+  // sqrt(m* 4/3 Y* a). That version has no LIGGGHTS-style damping; its
+  // Tsuji polynomial alpha(e) (pair_granular.cpp) is fed the e' at which it
+  // equals LIGGGHTS' gamma_n / sqrt(m* 4/3 Y* a) = damping_factor sqrt(3/2),
+  // so that the normal damping force is the same; tangential damping
+  // x_gammat = gamma_t / gamma_n.
+  const contact::PairCoefficients pc = contact::mix(m, m, m.restitution, m.friction);
+  const double alpha = pc.damping_factor * std::sqrt(1.5);
+  const auto tsuji = [](double e) {
+    return 1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * std::pow(e, 3) + 27.467 * std::pow(e, 4) -
+           18.022 * std::pow(e, 5) + 4.8218 * std::pow(e, 6);
+  };
+  double lo = 0.0, hi = 1.0;  // alpha(e) falls from 1.27 at e = 0 to 0 at e = 1
+  for (int it = 0; it < 100; ++it) (tsuji(0.5 * (lo + hi)) > alpha ? lo : hi) = 0.5 * (lo + hi);
+  {
+    std::ofstream f(fs::path(dir) / "in.lammps");
+    f << "# The granlift shear cell (He et al., JFM) in LAMMPS, same state as granlift bench.\n";
+    f << "atom_style sphere\natom_modify map array\nboundary p p f\nnewton off\n"
+         "comm_modify vel yes\nunits si\nprocessors * * *\n";
+    f << "read_data data.lmp\n" << neighbor;
+    f << fmt::format("# Tsuji damping at e' = {:.6f}: alpha = {:.6f} = LIGGGHTS' damping factor sqrt(3/2) at e = {}\n",
+                     0.5 * (lo + hi), alpha, m.restitution);
+    f << fmt::format("pair_style granular\npair_coeff * * hertz/material {:.17g} {:.17g} {:.17g} "
+                     "tangential mindlin NULL {:.17g} {:.17g} damping tsuji\n",
+                     m.youngs_modulus, 0.5 * (lo + hi), m.poisson_ratio,
+                     pc.tangential_damping_ratio, m.friction);
+    f << motion;
+  }
 }
 
 }  // namespace
@@ -229,6 +267,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                           {"start_time", start_time},
                           {"repeats", o->repeats},
                           {"threads", threads},
+                          {"kernel", sim.contact_forces.kernel().name},
                           {"particle_steps_per_second", sorted[sorted.size() / 2]},
                           {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
                           {"rates", rates},

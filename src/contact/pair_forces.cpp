@@ -12,201 +12,6 @@ namespace granlift::contact {
 
 namespace {
 
-// Bulk pairs are computed in chunks: first the contact law for every pair of
-// the chunk into per-pair arrays (no cross-iteration dependences, so the
-// compiler vectorises the law), then a scalar pass that adds them to the
-// particles. The sums are taken in the same order as a plain pair loop.
-constexpr std::uint32_t kChunk = 128;
-
-struct ChunkForces {
-  alignas(64) double fx[kChunk], fy[kChunk], fz[kChunk];
-  alignas(64) double tix[kChunk], tiy[kChunk], tiz[kChunk];
-  alignas(64) double tjx[kChunk], tjy[kChunk], tjz[kChunk];
-};
-
-// The law's inputs for a chunk's pairs, one array per field, so that the
-// vectorised law reads them with plain vector loads instead of gathering
-// them by index (element loads, inserts and index bookkeeping).
-struct ChunkState {
-  alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], ri[kChunk], rj[kChunk];
-  alignas(64) double vx[kChunk], vy[kChunk], vz[kChunk];
-  alignas(64) double wix[kChunk], wiy[kChunk], wiz[kChunk], wjx[kChunk], wjy[kChunk], wjz[kChunk];
-  alignas(64) double ims[kChunk];
-  void set(std::uint32_t q, const PairState& s) {
-    dx[q] = s.dx; dy[q] = s.dy; dz[q] = s.dz; ri[q] = s.ri; rj[q] = s.rj;
-    vx[q] = s.vx; vy[q] = s.vy; vz[q] = s.vz;
-    wix[q] = s.wix; wiy[q] = s.wiy; wiz[q] = s.wiz;
-    wjx[q] = s.wjx; wjy[q] = s.wjy; wjz[q] = s.wjz;
-    ims[q] = s.inv_mass_sum;
-  }
-  PairState get(std::uint32_t q) const {
-    return {dx[q],  dy[q],  dz[q],  ri[q],  rj[q],  vx[q],  vy[q], vz[q],
-            wix[q], wiy[q], wiz[q], wjx[q], wjy[q], wjz[q], ims[q]};
-  }
-};
-
-// Pair by pair, the owner's state read again for each (L1 hits): a loop
-// over each owner's run of pairs mispredicts its exit once per owner, which
-// serialises the partners' cache misses in large systems. Scalar:
-// vectorised, this loop is the element-load gather again.
-__attribute__((optimize("no-tree-vectorize"))) void pack_chunk(
-    const Particles& p, const MinimumImage& image, const std::uint32_t* own,
-    const std::uint32_t* par, std::uint32_t m, ChunkState& cs) {
-  PairState s;
-  for (std::uint32_t q = 0; q < m; ++q) {
-    fill_pair_state(p, image, own[q], par[q], s);
-    cs.set(q, s);
-  }
-}
-
-// The law for a packed chunk. All pairs share one coefficient set (one
-// material: the usual case).
-void chunk_uniform(neighbor::VerletList& list, const PairCoefficients& c, double dt,
-                   std::uint32_t k0, std::uint32_t m, const ChunkState& cs, ChunkForces& out) {
-  double* h = list.history.data() + 3 * static_cast<std::size_t>(k0);
-  const PairCoefficients cc = c;  // a local copy: loop-invariant for the vectoriser
-#pragma GCC ivdep
-  for (std::uint32_t q = 0; q < m; ++q) {
-    const PairState s = cs.get(q);
-    PairForce f;
-    // The history through a local: the stores back are then unconditional.
-    double xi[3] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
-    hertz_mindlin(s, cc, dt, xi, f);  // f stays zero when not touching
-    h[3 * q] = xi[0]; h[3 * q + 1] = xi[1]; h[3 * q + 2] = xi[2];
-    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
-    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
-    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
-  }
-}
-
-// Several materials: the coefficients are looked up per pair.
-void chunk_general(const Particles& p, neighbor::VerletList& list, const MaterialTable& materials,
-                   double dt, std::uint32_t k0, std::uint32_t m, const ChunkState& cs,
-                   ChunkForces& out) {
-  for (std::uint32_t q = 0; q < m; ++q) {
-    const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
-    PairForce f;
-    hertz_mindlin(cs.get(q), materials.pair(p.material[i], p.material[j]), dt,
-                  &list.history[3 * k], f);
-    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
-    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
-    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
-  }
-}
-
-// The pair streams (history, read and written; owner and partner indices)
-// are a large share of a step's memory traffic and, once the list outgrows
-// the caches, the law stalls on them: they are prefetched a few chunks
-// ahead, one request per cache line.
-constexpr std::uint32_t kPrefetchChunks = 2;
-void prefetch_pairs(const neighbor::VerletList& list, std::uint32_t k, std::uint32_t k1) {
-  if (k >= k1) return;
-  const std::uint32_t m = std::min(kChunk, k1 - k);
-  const char* h = reinterpret_cast<const char*>(list.history.data() + 3 * static_cast<std::size_t>(k));
-  for (std::size_t b = 0; b < 3 * sizeof(double) * m; b += 64) __builtin_prefetch(h + b, 1);
-  const char* o = reinterpret_cast<const char*>(list.owner.data() + k);
-  const char* q = reinterpret_cast<const char*>(list.partner.data() + k);
-  for (std::size_t b = 0; b < sizeof(std::uint32_t) * m; b += 64) {
-    __builtin_prefetch(o + b);
-    __builtin_prefetch(q + b);
-  }
-}
-
-// The leading edge of the partner stream: a particle's data is first read
-// (and its force sums first written) as the partner of an owner about one
-// layer of cells earlier. In large systems these first touches miss the
-// caches; they are prefetched a little ahead of the furthest partner so far
-// (`reach`: one past it, VerletList::reach).
-constexpr std::uint32_t kFrontLead = 64;  // particles
-struct FrontPrefetch {
-  std::uint32_t next = 0;
-  void advance(const Particles& p, std::uint32_t reach, std::uint32_t n) {
-    const std::uint32_t to = std::min(n, reach + kFrontLead);
-    const double* rd[11] = {p.x.data(), p.y.data(), p.z.data(), p.vx.data(), p.vy.data(),
-                            p.vz.data(), p.wx.data(), p.wy.data(), p.wz.data(),
-                            p.radius.data(), p.inv_mass_contact.data()};
-    const double* wr[6] = {p.fx.data(), p.fy.data(), p.fz.data(),
-                           p.tx.data(), p.ty.data(), p.tz.data()};
-    for (; next < to; next += 8) {
-      for (const double* a : rd) __builtin_prefetch(a + next);
-      for (const double* a : wr) __builtin_prefetch(a + next, 1);
-    }
-  }
-};
-
-// Where pair forces are added: six arrays (f, t), element i at a[c][i * Stride]
-// (the particles' own arrays: 1; a thread's band buffer: 6, interleaved).
-template <std::size_t Stride>
-struct Sink {
-  double* a[6];
-  double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * Stride]; }
-};
-
-// Pair forces of bulk pairs [k0, k1), added to `sink`, except that partners
-// j >= `hi` go to `far` (element j - hi): a thread owns the particles below
-// hi; every sum is taken in pair order. With kFar false every partner is
-// below hi (one thread owns all).
-// Particles [from, hi) are handed to `finish` (if set) as soon as their sums
-// are complete: all their pairs lie in [k0, k1) and every pair of an owner
-// at or below a particle is done once the sweep has passed that owner.
-template <bool kFar>
-void bulk_pairs(const Particles& p, const Box& box, neighbor::VerletList& list,
-                const MaterialTable& materials, double dt, std::uint32_t k0, std::uint32_t k1,
-                ChunkState& state, ChunkForces& chunk, const Sink<1>& sink, std::uint32_t hi,
-                const Sink<6>& far, std::uint32_t from, const RangeFn* finish) {
-  // Particles below `done` are finished (or not ours to finish). They are
-  // handed over in batches of at least kFinishBatch: few calls, and a
-  // batch's state is still in the first caches.
-  constexpr std::uint32_t kFinishBatch = 128;
-  std::uint32_t done = from;
-  const auto finish_below = [&](std::uint32_t upto, bool last) {
-    // Batches end on multiples of 8 (but the last): the finish's vector
-    // loop then runs without a scalar remainder.
-    if (!last) upto &= ~7u;
-    if (finish && upto > done && (last || upto - done >= kFinishBatch)) {
-      (*finish)(done, upto);
-      done = upto;
-    }
-  };
-  const bool uniform = materials.size() == 1;
-  const auto n = static_cast<std::uint32_t>(p.size());
-  FrontPrefetch front;
-  front.next = k0 < k1 ? list.owner[k0] : n;
-  const MinimumImage image(box);
-  for (std::uint32_t c0 = k0; c0 < k1; c0 += kChunk) {
-    const std::uint32_t m = std::min(kChunk, k1 - c0);
-    prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
-    front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
-    pack_chunk(p, image, list.owner.data() + c0, list.partner.data() + c0, m, state);
-    if (uniform) chunk_uniform(list, materials.pair(0, 0), dt, c0, m, state, chunk);
-    else chunk_general(p, list, materials, dt, c0, m, state, chunk);
-    const std::uint32_t* own = list.owner.data() + c0;
-    const std::uint32_t* par = list.partner.data() + c0;
-    // Both particles' sums are read, added to and stored back pair by pair:
-    // holding the owner's sums in registers over its run of pairs (2-3
-    // pairs long) costs a mispredicted loop exit per owner, more than the
-    // stores it saves.
-    for (std::uint32_t q = 0; q < m; ++q) {
-      const std::uint32_t i = own[q], j = par[q];
-      const double fx = chunk.fx[q], fy = chunk.fy[q], fz = chunk.fz[q];
-      const double tix = chunk.tix[q], tiy = chunk.tiy[q], tiz = chunk.tiz[q];
-      const double tjx = chunk.tjx[q], tjy = chunk.tjy[q], tjz = chunk.tjz[q];
-      sink.at(0, i) += fx; sink.at(1, i) += fy; sink.at(2, i) += fz;
-      sink.at(3, i) += tix; sink.at(4, i) += tiy; sink.at(5, i) += tiz;
-      if (!kFar || j < hi) {
-        sink.at(0, j) -= fx; sink.at(1, j) -= fy; sink.at(2, j) -= fz;
-        sink.at(3, j) += tjx; sink.at(4, j) += tjy; sink.at(5, j) += tjz;
-      } else {
-        const std::uint32_t jj = j - hi;
-        far.at(0, jj) -= fx; far.at(1, jj) -= fy; far.at(2, jj) -= fz;
-        far.at(3, jj) += tjx; far.at(4, jj) += tjy; far.at(5, jj) += tjz;
-      }
-    }
-    if (c0 + m < k1) finish_below(list.owner[c0 + m], false);
-  }
-  finish_below(hi, true);
-}
-
 // How the pair work is cut into blocks for T > 1 threads. Each thread has
 // a region of 1/T of the pairs: one large block, then kSmallPerThread small
 // ones holding kSmallShare of it. A thread sweeps its own region forward,
@@ -260,13 +65,12 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
     }
   }
 
-  const Sink<1> own{{p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()}};
+  const BulkSweep whole{&p, &box, &list, &materials, dt, 0, list.first[n],
+                        {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()},
+                        static_cast<std::uint32_t>(n), nullptr, 0, finish};
   if (nthreads == 1) {
     // One thread: accumulate straight into the particle arrays.
-    ChunkState state;
-    ChunkForces chunk;
-    bulk_pairs<false>(p, box, list, materials, dt, 0, list.first[n], state, chunk, own,
-                      static_cast<std::uint32_t>(n), Sink<6>{}, 0, finish);
+    kernel_->sweep(whole);
     if (tail) (*tail)();
     if (tail_range) (*tail_range)(0, static_cast<std::uint32_t>(n));
     return;
@@ -309,8 +113,6 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
 #pragma omp parallel num_threads(nthreads)
   {
     const int me = omp_get_thread_num();
-    ChunkState state;
-    ChunkForces chunk;
     const auto claim = [&](int q) {
       std::atomic_ref<std::uint8_t> c(claimed_[q]);
       return c.load(std::memory_order_relaxed) == 0 && c.exchange(1, std::memory_order_relaxed) == 0;
@@ -339,10 +141,11 @@ void ContactForces::compute(Particles& p, const Box& box, neighbor::VerletList& 
       const std::uint32_t k0 = list.first[lo], k1 = list.first[hi];
       auto& buf = buffers_[q];
       buf.assign(6 * band_[q], 0.0);
-      double* b = buf.data();
-      const Sink<6> far{{b, b + 1, b + 2, b + 3, b + 4, b + 5}};
-      bulk_pairs<true>(p, box, list, materials, dt, k0, k1, state, chunk, own, hi, far, reach_[q],
-                       finish);
+      BulkSweep block = whole;
+      block.k0 = k0; block.k1 = k1; block.hi = hi;
+      block.far = buf.data();
+      block.from = reach_[q];
+      kernel_->sweep(block);
     }
 #pragma omp barrier
     // Each block then completes its own head, on the thread that swept it

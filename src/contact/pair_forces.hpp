@@ -13,6 +13,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/material.hpp"
 #include "contact/pair_state.hpp"
+#include "contact/pair_sweep.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "neighbor/verlet_list.hpp"
@@ -29,12 +30,14 @@ struct IntruderContact {
   double ft_spring;   // tangential spring force magnitude after the Coulomb limit, N
 };
 
-// Called with particle ranges [lo, hi) whose contact sums are complete
-// (each particle once per compute; ranges of different threads concurrently).
-using RangeFn = std::function<void(std::uint32_t lo, std::uint32_t hi)>;
-
 class ContactForces {
  public:
+  // The bulk sweep runs `kernel` (contact/pair_sweep.hpp): by default the
+  // widest one this CPU supports, or GRANLIFT_KERNEL's.
+  ContactForces() : kernel_(&select_kernel()) {}
+  explicit ContactForces(const PairKernel& kernel) : kernel_(&kernel) {}
+  const PairKernel& kernel() const { return *kernel_; }
+
   // Adds contact forces and torques to p.f*, p.t*. Intruder contacts are
   // appended to `contacts` if it is not null. If `finish` is given, every
   // particle is handed to it once its sums are complete, while the sweep
@@ -56,6 +59,7 @@ class ContactForces {
   const std::vector<int>& swept_by() const { return swept_by_; }
 
  private:
+  const PairKernel* kernel_;
   // Per block (kBlocksPerThread per thread, in regions: see block_start):
   std::vector<std::uint32_t> split_;           // block q owns particles [split_[q], split_[q+1])
   std::vector<std::uint32_t> reach_;           // it finishes [reach_[q], split_[q+1]) itself
