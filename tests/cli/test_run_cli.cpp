@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_support.hpp"
+#include "contact/pair_sweep.hpp"
 
 namespace fs = std::filesystem;
 using namespace granlift;
@@ -60,6 +61,8 @@ TEST(RunCli, TinyCellWritesSummaryAndTimeseries) {
   }
   EXPECT_GT(j["particles"]["total"].get<int>(), 100);
   EXPECT_NEAR(j["derived"]["inertial_number"].get<double>(), 0.0395, 0.0002);
+  // The contact-sweep kernel that ran (contact/pair_sweep.hpp).
+  EXPECT_EQ(j["engine"]["kernel"].get<std::string>(), contact::kernel_name());
   EXPECT_DOUBLE_EQ(j["scaled"]["slip"].get<double>(), 1.0);
   EXPECT_TRUE(j["performance"]["particle_steps_per_second"].get<double>() > 0);
   EXPECT_EQ(j["case"]["intruder"]["size_ratio"].get<double>(), 1.0);
@@ -237,6 +240,12 @@ TEST(BenchCli, OneWarmUpThenOneJsonLinePerThreadCountAndTheLiggghtsState) {
   const std::string data = slurp(d / "lig" / "data.lmp");
   EXPECT_NE(data.find(std::to_string(js[0]["particles"].get<long>()) + " atoms"), std::string::npos);
   EXPECT_NE(slurp(d / "lig" / "in.shear").find("hertz tangential history"), std::string::npos);
+  // And the LAMMPS input the same state, with pair_style granular.
+  const std::string lammps = slurp(d / "lig" / "in.lammps");
+  for (const char* w : {"pair_style granular", "hertz/material", "tangential mindlin NULL",
+                        "damping tsuji", "read_data data.lmp"})
+    EXPECT_NE(lammps.find(w), std::string::npos) << w;
+  for (const auto& j : js) EXPECT_EQ(j["kernel"].get<std::string>(), contact::kernel_name());
   // A thread count of 0 is refused with the option named.
   const auto bad = test_support::capture(std::string(GRANLIFT_BINARY) + " bench " +
                                          (d / "case.toml").string() + " --threads 0");
