@@ -34,6 +34,8 @@ void write_liggghts(const cell::ShearCell& cell, const std::string& dir, long st
   for (int r = 0; r < repeats; ++r) runs += "run " + std::to_string(steps) + "\n";
   io::write_lammps_data((fs::path(dir) / "data.lmp").string(), state);
   io::write_liggghts_input((fs::path(dir) / "in.shear").string(), state, "data.lmp", runs);
+  // LAMMPS (pair_style granular) on the same state: bench/run.sh times both.
+  io::write_lammps_input((fs::path(dir) / "in.lammps").string(), state, "data.lmp", runs);
 }
 
 }  // namespace
@@ -163,6 +165,7 @@ void add_bench_command(CLI::App& app, CommandContext& ctx) {
                           {"start_time", start_time},
                           {"repeats", o->repeats},
                           {"threads", threads},
+                          {"kernel", sim.contact_forces.kernel().name},
                           {"particle_steps_per_second", sorted[sorted.size() / 2]},
                           {"wall_seconds_median", o->steps * sim.particles.size() / sorted[sorted.size() / 2]},
                           {"rates", rates},
