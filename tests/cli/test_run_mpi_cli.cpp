@@ -52,7 +52,7 @@ TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
   const auto r = test_support::capture(mpirun(2) + " run " + c + " --quiet --out " + (d / "two").string());
   ASSERT_EQ(r.rc, 0) << r.out;
   // One summary line set, from rank 0.
-  EXPECT_EQ(r.out.find("measure phase"), r.out.rfind("measure phase")) << r.out;
+  EXPECT_EQ(r.out.find("measure phase (mean"), r.out.rfind("measure phase (mean")) << r.out;
   const auto a = summary(d / "one"), b = summary(d / "two");
   EXPECT_EQ(b["performance"]["ranks"], 2);
   EXPECT_EQ(a["particles"]["total"], b["particles"]["total"]);

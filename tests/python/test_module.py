@@ -67,7 +67,9 @@ def test_run_then_load_run(tmp_path, tiny_case_file):
 
 
 def test_ctrl_c_leaves_a_resumable_checkpoint(tmp_path, tiny_case_file):
-    case = granlift.Case.load(tiny_case_file).set("run.measure_time", 0.5)
+    # Long enough to outlast the first progress line (2 s of wall time on an
+    # idle machine); the interrupt comes at that line.
+    case = granlift.Case.load(tiny_case_file).set("run.measure_time", 2.0)
     out = str(tmp_path / "int")
     seen = []
 
