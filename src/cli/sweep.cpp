@@ -2,12 +2,15 @@
 // each as its own `granlift run` process (see docs/studies.md); with
 // `--prepare DIR` it writes them for Slurm or GNU parallel instead
 // (docs/cluster.md).
-#include <iostream>
+#include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.hpp"
 #include "study/cost.hpp"
@@ -30,7 +33,32 @@ struct SweepArgs {
   std::string prepare;
   int ranks = 1;
   int threads = 1;
+  std::vector<std::string> groups;
 };
+
+// The cases of the named groups, group by group in the order given (a case
+// two groups share comes once, with the first). Unknown names are refused
+// with the study's group names.
+study::Study only_groups(const study::Study& s, const std::vector<std::string>& names) {
+  std::vector<std::string> known;
+  for (const auto& c : s.cases)
+    for (const auto& g : c.groups)
+      if (std::find(known.begin(), known.end(), g) == known.end()) known.push_back(g);
+  study::Study out = s;
+  out.cases.clear();
+  for (const auto& n : names) {
+    if (std::find(known.begin(), known.end(), n) == known.end())
+      throw study::StudyError(fmt::format("--groups: no group \"{}\" in {}; its groups are: {}",
+                                          n, s.source.string(), fmt::join(known, ", ")));
+    for (const auto& c : s.cases) {
+      const bool in = std::find(c.groups.begin(), c.groups.end(), n) != c.groups.end();
+      const bool taken = std::any_of(out.cases.begin(), out.cases.end(),
+                                     [&](const study::StudyCase& o) { return o.name == c.name; });
+      if (in && !taken) out.cases.push_back(c);
+    }
+  }
+  return out;
+}
 
 void print_prepared(const study::Study& s, const SweepArgs& a, const study::PrepareReport& r) {
   const auto dir = std::filesystem::absolute(a.prepare).lexically_normal().string();
@@ -79,22 +107,28 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   prep->excludes(out)->excludes(jobs)->excludes(dry)->excludes(gat);
   ranks->needs(prep);
   threads->needs(prep);
+  cmd->add_option("--groups", a->groups,
+                  "run (or list, or prepare) only these groups' cases, in this order; the "
+                  "gather still reads every case of the study found in DIR")
+      ->delimiter(',')
+      ->excludes(gat);
   cmd->add_option("--rate", a->rate,
                   "nominal speed for cost estimates, particle-steps/s per run (default 2e6)")
       ->check(CLI::PositiveNumber.description("a number > 0"));
   cmd->callback([a, &ctx]() {
     if (a->out.empty() && !a->dry_run && a->prepare.empty())
       throw CLI::RequiredError("--out DIR is required (except with --dry-run or --prepare DIR)");
-    study::Study s;
+    study::Study s, chosen;
     try {
       s = study::load_study(a->study);
+      chosen = a->groups.empty() ? s : only_groups(s, a->groups);
     } catch (const study::StudyError& e) {
       std::cerr << "granlift sweep: error: " << e.what() << "\n";
       ctx.exit_code = 2;  // bad input, like a bad flag
       return;
     }
     if (a->dry_run) {
-      study::print_dry_run(s, a->rate, std::cout, a->out);
+      study::print_dry_run(chosen, a->rate, std::cout, a->out);
       return;
     }
     if (!a->prepare.empty()) {
@@ -103,7 +137,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
         opt.out = a->prepare;
         opt.ranks = a->ranks;
         opt.threads = a->threads;
-        print_prepared(s, *a, study::prepare_study(s, opt));
+        print_prepared(s, *a, study::prepare_study(chosen, opt));
         ctx.exit_code = 0;
       } catch (const std::exception& e) {  // StudyError, or a file that cannot be written
         std::cerr << "granlift sweep: error: " << e.what() << "\n";
@@ -118,7 +152,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
         opt.out = a->out;
         opt.jobs = a->jobs;
         opt.rate = a->rate;
-        failed = static_cast<int>(study::run_sweep(s, opt, std::cerr).failed.size());
+        failed = static_cast<int>(study::run_sweep(chosen, opt, std::cerr).failed.size());
       }
       const auto g = study::gather(a->out, &s);
       for (const auto& p : g.problems) std::cerr << "granlift sweep: warning: " << p << "\n";

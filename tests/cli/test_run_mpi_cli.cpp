@@ -7,10 +7,13 @@
 
 #ifdef GRANLIFT_MPIEXEC
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,12 +24,13 @@ using namespace granlift;
 
 namespace {
 
-std::string tiny_case(double pressure, double settle, double measure) {
+std::string tiny_case(double pressure, double settle, double measure, int seed = 1) {
   return "[intruder]\nsize_ratio = 1\n[flow]\nslip_velocity_scaled = 1.0\n"
          "[domain]\nlength = 4\nwidth = 4\nheight = 16\n[controller]\nexclusion_radius = 1\n"
          "[run]\npressure_time = " + std::to_string(pressure) + "\nsettle_time = " +
          std::to_string(settle) + "\nmeasure_time = " + std::to_string(measure) +
-         "\nthreads = 1\n[output]\ncheckpoint_interval = 0.02\n";
+         "\nthreads = 1\nseed = " + std::to_string(seed) +
+         "\n[output]\ncheckpoint_interval = 0.02\n";
 }
 
 // mpirun as root on a machine with fewer cores than ranks, shared with
@@ -44,26 +48,36 @@ nlohmann::json summary(const fs::path& dir) {
 
 }  // namespace
 
-TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
+// From one compacted, sheared state (a single-process run's checkpoint, its
+// measure phase then extended by 1,000 steps), the trajectories of 1 process
+// and of 2 ranks have not yet parted (round-off grows to ~1e-11 in 1,000
+// steps; tests/parallel), so every summary number of 2 ranks is the single
+// process's to round-off: the walls' sums, the intruder's force and the
+// phase-3 statistics are reduced right. Rank 0 writes every file a single
+// process writes.
+TEST(RunMpi, TwoRanksGiveTheSingleProcessSummaryToRoundOff) {
   const auto d = test_support::scratch("run-mpi");
-  std::ofstream(d / "case.toml") << tiny_case(0.1, 0.02, 0.2);
+  std::ofstream(d / "case.toml") << tiny_case(0.1, 0.02, 0.002);
   const std::string c = (d / "case.toml").string();
   ASSERT_EQ(test_support::run_granlift("run " + c + " --quiet --out " + (d / "one").string()), 0);
-  const auto r = test_support::capture(mpirun(2) + " run " + c + " --quiet --out " + (d / "two").string());
+  fs::copy(d / "one", d / "two", fs::copy_options::recursive);
+  const std::string longer = " --resume --quiet --set run.measure_time=0.012 --out ";
+  ASSERT_EQ(test_support::run_granlift("run " + c + longer + (d / "one").string()), 0);
+  const auto r = test_support::capture(mpirun(2) + " run " + c + longer + (d / "two").string());
   ASSERT_EQ(r.rc, 0) << r.out;
   // One summary line set, from rank 0.
   EXPECT_EQ(r.out.find("measure phase (mean"), r.out.rfind("measure phase (mean")) << r.out;
   const auto a = summary(d / "one"), b = summary(d / "two");
   EXPECT_EQ(b["performance"]["ranks"], 2);
   EXPECT_EQ(a["particles"]["total"], b["particles"]["total"]);
-  for (const char* q : {"lift", "drag", "wall_pressure"}) {
-    const double ma = a["measure"][q]["mean"], mb = b["measure"][q]["mean"];
-    const double sa = a["measure"][q]["sem"], sb = b["measure"][q]["sem"];
-    std::printf("%s: 1 process %.5g +- %.2g, 2 ranks %.5g +- %.2g\n", q, ma, sa, mb, sb);
-    EXPECT_LT(std::abs(ma - mb), 2.0 * std::hypot(sa, sb)) << q;
+  for (const auto& [q, v] : a["measure"].items()) {
+    if (!v.is_object() || !v.contains("mean") || !v["mean"].is_number()) continue;
+    const double ma = v["mean"], mb = b["measure"][q]["mean"];
+    std::printf("%s: 1 process %.10g, 2 ranks %.10g\n", q.c_str(), ma, mb);
+    EXPECT_NEAR(ma, mb, 1e-7 * std::abs(ma) + 1e-12) << q;
   }
   EXPECT_GT(b["measure"]["wall_pressure"]["mean"].get<double>(), 200.0);
-  // Every file a single process writes, with the same header.
+  EXPECT_GT(std::abs(b["measure"]["lift"]["mean"].get<double>()), 0.0);
   for (fs::path f : {"timeseries.csv", "velocity_profile.csv", "surface.csv", "field_xz.csv",
                      "pathlines.csv", "case.resolved.toml", "checkpoint.bin"}) {
     ASSERT_TRUE(fs::exists(d / "two" / f)) << f;
@@ -71,6 +85,46 @@ TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
     if (f.extension() == ".csv") {
       EXPECT_EQ(one.substr(0, one.find('\n')), two.substr(0, two.find('\n'))) << f;
     }
+  }
+}
+
+// Over a measure phase the two trajectories part at round-off and become
+// independent samples of the flow. In this tiny cell (~300 particles, a
+// 0.1 s pressure phase) the fixed-gap wall pressure differs by up to a factor
+// of ~3 between seeds, far beyond one run's measure-phase SE, so the
+// comparison is over four seeds: the mean of each quantity over the seeds,
+// with the SE of that mean from the seeds' spread, agrees within two
+// combined SE between 1 process and 2 ranks.
+TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
+  const auto d = test_support::scratch("run-mpi-seeds");
+  const std::vector<std::string> q = {"lift", "drag", "wall_pressure"};
+  std::vector<std::vector<double>> one(q.size()), two(q.size());
+  for (int seed = 1; seed <= 4; ++seed) {
+    const auto c = (d / ("case" + std::to_string(seed) + ".toml")).string();
+    std::ofstream(c) << tiny_case(0.1, 0.02, 0.2, seed);
+    const auto o1 = d / ("one" + std::to_string(seed)), o2 = d / ("two" + std::to_string(seed));
+    ASSERT_EQ(test_support::run_granlift("run " + c + " --quiet --out " + o1.string()), 0);
+    const auto r = test_support::capture(mpirun(2) + " run " + c + " --quiet --out " + o2.string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    const auto a = summary(o1), b = summary(o2);
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      one[k].push_back(a["measure"][q[k]]["mean"].get<double>());
+      two[k].push_back(b["measure"][q[k]]["mean"].get<double>());
+    }
+  }
+  const auto mean_sem = [](const std::vector<double>& v) {
+    double m = 0, ss = 0;
+    for (double x : v) m += x / v.size();
+    for (double x : v) ss += (x - m) * (x - m);
+    return std::pair{m, std::sqrt(ss / (v.size() - 1) / v.size())};
+  };
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const auto [ma, sa] = mean_sem(one[k]);
+    const auto [mb, sb] = mean_sem(two[k]);
+    std::printf("%s over 4 seeds: 1 process %.5g +- %.2g, 2 ranks %.5g +- %.2g\n", q[k].c_str(),
+                ma, sa, mb, sb);
+    EXPECT_LT(std::abs(ma - mb), 2.0 * std::hypot(sa, sb)) << q[k];
+    EXPECT_GT(sb, 0.0) << q[k];  // the seeds gave different runs
   }
 }
 

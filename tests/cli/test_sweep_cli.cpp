@@ -359,3 +359,35 @@ values = [0, 1]
   EXPECT_EQ(again.rc, 0);
   EXPECT_HAS(again.out, "finished already");
 }
+
+// --groups runs the named groups' cases alone, in the order given; the
+// gather reads every case of the study that DIR holds.
+TEST(SweepCli, GroupsRunOnlyTheirCasesAndUnknownNamesAreRefused) {
+  const auto dir = sweep_dir("groups");
+  const auto runner = stand_in(dir, kSummary);
+  const fs::path study = dir / "study.toml";
+  std::ofstream(study) << "[base]\nintruder.size_ratio = 1\n"
+                          "[[group]]\nname = \"low\"\n[[group.axis]]\n"
+                          "key = \"flow.slip_velocity_scaled\"\nvalues = [0, 1]\n"
+                          "[[group]]\nname = \"high\"\n[[group.axis]]\n"
+                          "key = \"flow.slip_velocity_scaled\"\nvalues = [3]\n";
+  const auto dry = sweep(q(study) + " --dry-run --groups high");
+  EXPECT_EQ(dry.rc, 0) << dry.out;
+  EXPECT_HAS(dry.out, "total: 1 cases");
+  const auto out = dir / "o";
+  const auto r = sweep(q(study) + " --out " + q(out) + " --groups high", runner);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_HAS(r.out, "1/1 done");
+  EXPECT_HAS(r.out, "results.csv: 1 rows, 1 with results");
+  int done = 0;
+  for (const auto& e : fs::directory_iterator(out / "cases"))
+    if (fs::exists(e.path() / "summary.json")) {
+      ++done;
+      EXPECT_HAS(e.path().filename().string(), "slip_velocity_scaled=3__");
+    }
+  EXPECT_EQ(done, 1);
+  const auto bad = sweep(q(study) + " --out " + q(out) + " --groups high,middle", runner);
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_HAS(bad.out, "no group \"middle\"");
+  EXPECT_HAS(bad.out, "its groups are: low, high");
+}
