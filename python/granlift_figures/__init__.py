@@ -7,11 +7,13 @@ fits         reading fits.csv (the per-set lift fits of the C++ gather)
 fluid_data   reading DIR/fluid (granlift fluid), its pathlines included
 micro_data   reading per-case surface.csv, field_xz.csv, pathlines.csv,
              snapshots; pairing granular cases with fluid maps
-theory       fluid-theory curves, obtained from ``granlift theory`` (C++)
+theory       fluid-theory curves, from ``granlift theory`` or the module's
+             granlift.theory (the same C++)
 sphere_maps  drawing intruder surface maps
 common       plotting helpers and data-set pickers shared by the figures
 style        journal rcParams, per-data-set symbols, colours and labels
 registry     the figure registry (``@figure``) and the rendering context
+             (writing files, or collecting Figures for granlift.figures)
 figs_*       figure modules; each registers its figure functions on import
              and imports no other figure module
 

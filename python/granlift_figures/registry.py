@@ -4,6 +4,10 @@ A figure function takes a ``Context`` and returns nothing; it calls
 ``ctx.save(fig, stem)`` for each figure file it makes, ``ctx.note(text)``
 for remarks that go into the report, and raises ``Skip(reason)`` when the
 study has no data for it. Register it with ``@figure(name, title)``.
+
+A Context writes each saved figure to its files and closes it (``granlift
+figures``), or, made with ``collect=True``, keeps it open in
+``ctx.figures`` ({stem: Figure}) and writes nothing (``granlift.figures.draw``).
 """
 import json
 import os
@@ -35,11 +39,13 @@ def figure(name, title):
 
 
 class Context:
-    def __init__(self, study, outdir, formats, theory):
+    def __init__(self, study, outdir, formats, theory, collect=False):
         self.study = study
         self.outdir = outdir
         self.formats = formats
         self.theory = theory
+        self.collect = collect
+        self.figures = OrderedDict()
         self.written = []
         self.notes = []
 
@@ -57,6 +63,9 @@ class Context:
         self.notes.append(text)
 
     def save(self, fig, stem):
+        if self.collect:
+            self.figures[stem] = fig
+            return
         os.makedirs(self.outdir, exist_ok=True)
         for ext in self.formats:
             path = os.path.join(self.outdir, "%s.%s" % (stem, ext))

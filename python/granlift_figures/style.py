@@ -5,10 +5,7 @@ gamma0 = 5 1/s, fixed non-rotating intruder) is black open circles in every
 figure; each set that changes one parameter has its own colour and marker,
 kept the same across figures 4-7.
 """
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 BASE = {"shear_rate": 5.0, "pressure": 1000.0, "size_ratio": 3.0}
 

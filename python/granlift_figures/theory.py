@@ -10,6 +10,10 @@ module just runs the command and parses its CSV:
 The CASE file is the case's own TOML in ``DIR/cases/<name>/`` when one is
 there, otherwise a minimal one written from the row: the theory needs only
 d, rho, R, P0 and gamma0 (every other key keeps its default).
+
+``ModuleTheoryProvider`` gives the same columns from the C++ module in this
+process (``granlift.theory``, the functions ``granlift theory`` calls), for
+``granlift.figures``, which has the module but may have no executable.
 """
 import os
 import re
@@ -85,12 +89,19 @@ class TheoryProvider:
         self.workdir = workdir
         self._cache = {}
 
-    def _case_file(self, row, tmpdir):
+    def _own_case_file(self, row):
+        """The case's own TOML in DIR/cases/<name>/, or None."""
         cdir = os.path.join(self.study.dir, "cases", row.name)
         for cand in ("case.resolved.toml", "case.toml", row.name + ".toml"):
             p = os.path.join(cdir, cand)
             if os.path.isfile(p):
                 return p
+        return None
+
+    def _case_file(self, row, tmpdir):
+        own = self._own_case_file(row)
+        if own:
+            return own
         p = os.path.join(tmpdir, "case.toml")
         with open(p, "w") as f:
             f.write(theory_case_toml(row))
@@ -133,5 +144,50 @@ class TheoryProvider:
         if missing or not raw:
             raise TheoryUnavailable("'granlift theory' printed no slip_velocity table")
         res = {c: np.array([to_float(r.get(c)) for r in raw]) for c in header}
+        self._cache[key] = res
+        return res
+
+
+class ModuleTheoryProvider(TheoryProvider):
+    """The curves of ``granlift theory`` from the C++ module ``granlift``
+    (passed in; this package does not import it): the case is loaded by
+    ``granlift.Case`` (the command line's checks), its analogue is
+    ``granlift.theory.fluid_analogue`` (phi = 0.58, as ``granlift theory``'s
+    default) and each column is the same C++ function, evaluated on the
+    slips as an array."""
+
+    def __init__(self, granlift, study):
+        super().__init__(None, study)
+        self.module = granlift
+
+    def _case(self, row):
+        own = self._own_case_file(row)
+        if own:
+            return self.module.Case.load(own)
+        case = self.module.Case()
+        for sec, key, attr in THEORY_KEYS:
+            case.set("%s.%s" % (sec, key), float(getattr(row, attr)))
+        return case
+
+    def curves(self, row, slips):
+        slips = np.array([float(s) for s in slips])
+        key = (row.name, tuple(slips))
+        if key in self._cache:
+            return self._cache[key]
+        th = self.module.theory
+        try:
+            case = self._case(row)
+            f = th.fluid_analogue(case)
+            d = case.resolved()["bed"]["diameter"]
+        except (ValueError, TypeError) as e:  # CaseError, a parameter out of range
+            raise TheoryUnavailable("granlift.theory for case %s: %s" % (row.name, e))
+        scale = th.slip_velocity_scale(f.shear_rate, 2.0 * f.radius, d)
+        res = {"slip_velocity": slips,
+               "slip_scaled": slips / scale,
+               "lift_saffman": np.asarray(th.saffman_lift(f, slips), float),
+               "lift_shi_rzehak": np.asarray(th.shi_rzehak_lift(f, slips), float),
+               "lift_leading_hemisphere": np.asarray(th.leading_hemisphere_lift(f, slips), float),
+               "lift_positive_pressure": np.asarray(th.positive_pressure_lift(f, slips), float),
+               "drag_stokes": np.asarray(th.stokes_drag(f, slips), float)}
         self._cache[key] = res
         return res

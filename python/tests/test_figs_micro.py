@@ -12,6 +12,10 @@ import sys
 import tempfile
 import unittest
 
+# The figure package leaves the backend to its caller; these tests draw
+# off-screen.
+os.environ.setdefault("MPLBACKEND", "Agg")
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, HERE)

@@ -2,6 +2,8 @@
 // (python/granlift/__init__.py re-exports it).
 #include "python_module/bindings.hpp"
 
+#include "io/provenance.hpp"
+
 namespace granlift::python {
 
 py::object to_python(const nlohmann::json& j) {
@@ -32,6 +34,15 @@ PYBIND11_MODULE(_granlift, m) {
 #ifdef GRANLIFT_VERSION
   m.attr("__version__") = GRANLIFT_VERSION;
 #endif
+  m.def(
+      "provenance",
+      []() {
+        return granlift::python::to_python(
+            granlift::io::provenance_json(granlift::io::collect_provenance()));
+      },
+      R"(The provenance of this process now, as summary.json["provenance"] records it
+(io/provenance.hpp, docs/provenance.md): version, git_commit, git_dirty,
+compiler, flags, build_type, openmp_threads, host, date, command_line.)");
   granlift::python::bind_case(m);
   granlift::python::bind_simulation(m);
   granlift::python::bind_analysis(m);

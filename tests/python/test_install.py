@@ -1,8 +1,9 @@
 """`cmake --install` into a temporary prefix gives a working granlift without
 the source tree: the binary, `granlift figures` (finding the installed
-granlift_figures), `import granlift` (a short run, load_run, stats) from
-another directory with PATH and PYTHONPATH pointing only at the prefix, and
-find_package(granlift) in a consumer project."""
+granlift_figures), `import granlift` (a short run, load_run, stats) and
+granlift.figures (finding the prefix's binary) from another directory with
+PATH and PYTHONPATH pointing only at the prefix, and find_package(granlift)
+in a consumer project."""
 import os
 import shutil
 import subprocess
@@ -74,6 +75,29 @@ def test_import_granlift_outside_the_tree(prefix, tmp_path):
     r = sh(["/usr/bin/python3", "-c", code], cwd=str(tmp_path), env=clean_env(prefix))
     _, a, b, unit = r.stdout.split()
     assert float(a) == pytest.approx(float(b), rel=1e-6) and unit == "N"
+
+
+def test_installed_figures_api(prefix, tmp_path):
+    """granlift.figures from the prefix: draw() with the module's theory,
+    and the prefix's bin/granlift found beside the package, not on PATH."""
+    sys.path.insert(0, os.path.join(SOURCE_DIR, "python", "tests"))
+    import synth
+    study = str(tmp_path / "study")
+    synth.full_study(study)
+    code = textwrap.dedent("""
+        import os, granlift.figures as gf
+        assert gf.__file__.startswith(%r), gf.__file__
+        print(os.path.realpath(gf.find_executable()))
+        figs = gf.draw("fig2", %r)
+        fig = figs["fig2_lift_vs_slip"]
+        print(type(fig).__name__, [ln.get_label() for ln in fig.axes[0].get_lines()
+                                   if ln.get_label().startswith("Saffman")])
+    """) % (prefix, study)
+    env = dict(clean_env(prefix), PATH="/usr/bin:/bin")
+    r = sh(["/usr/bin/python3", "-c", code], cwd=str(tmp_path), env=env)
+    exe, drawn = r.stdout.splitlines()
+    assert exe == os.path.realpath(os.path.join(prefix, "bin", "granlift"))
+    assert drawn == "Figure ['Saffman (1965)']"
 
 
 def test_find_package_consumer(prefix, tmp_path):
