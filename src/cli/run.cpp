@@ -177,16 +177,7 @@ void add_run_command(CLI::App& app, CommandContext& ctx) {
     } else {
       try {
         j = cell::run_case(c, o->out, options, report);
-      } catch (const cell::HealthError& e) {
-        ctx.exit_code = failure(e);
-        return;
-      } catch (const io::OutDirError& e) {
-        ctx.exit_code = failure(e);
-        return;
-      } catch (const io::CaseError& e) {
-        ctx.exit_code = failure(e);
-        return;
-      } catch (const cell::CheckpointError& e) {
+      } catch (const std::exception& e) {  // failure() gives each kind its exit status
         ctx.exit_code = failure(e);
         return;
       }

@@ -35,6 +35,7 @@ FlowField::FlowField(const FlowFieldSettings& s) : s_(s) {
   dz_ = s.bin;
   const std::size_t n = static_cast<std::size_t>(nx_) * nz_;
   for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_}) v->assign(n, 0.0);
+  for (auto& v : virial_tensor_) v.assign(n, 0.0);
   // Unit-sphere lattice: cell centres of an 8^3 grid on [-1, 1]^3 inside
   // the sphere (256 points, each 1/M of the volume; symmetric about the
   // centre, no layer on the centre planes).
@@ -55,11 +56,22 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
   const double slab = s_.slab_half_width;
   in_slab_.assign(n, 0);
   w_scratch_.assign(n, 0.0);
+  w6_scratch_.assign(n, {});
   for (std::size_t q = 0; q < n; ++q)
     if (p.kind[q] == kBed && std::abs(box.minimum_image(p.y[q] - yi, 1)) < slab + p.radius[q])
       in_slab_[q] = 1;
 
-  // Per-particle trace virial sum_c r_pc . f_c = -c_p F_n (see header).
+  // Per-particle virial sum_c r_pc (x) f_c with r_pc = -c_p n: its trace
+  // -c_p F_n and its symmetric part (see header). f is the force on i; j
+  // gets -f at r_jc = +c_j n, so both add -c n (x) f.
+  auto add_tensor = [](std::array<double, 6>& w, double c, const double* n, const double* f) {
+    w[0] += -c * n[0] * f[0];
+    w[1] += -c * n[1] * f[1];
+    w[2] += -c * n[2] * f[2];
+    w[3] += -c * 0.5 * (n[0] * f[1] + n[1] * f[0]);
+    w[4] += -c * 0.5 * (n[1] * f[2] + n[2] * f[1]);
+    w[5] += -c * 0.5 * (n[0] * f[2] + n[2] * f[0]);
+  };
   auto pair = [&](std::size_t i, std::size_t j, const double* hist, bool add_i) {
     const contact::PairState st = contact::pair_state(p, box, i, j);
     if (!(st.inv_mass_sum > 0)) return;  // two prescribed bodies: no force law
@@ -67,8 +79,16 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
     contact::PairForce f;
     if (!contact::hertz_mindlin(st, materials.pair(p.material[i], p.material[j]), 0.0, shear, f))
       return;
-    if (add_i) w_scratch_[i] += -(st.ri - 0.5 * f.overlap) * f.fn;
-    w_scratch_[j] += -(st.rj - 0.5 * f.overlap) * f.fn;
+    const double ci = st.ri - 0.5 * f.overlap, cj = st.rj - 0.5 * f.overlap;
+    const double dist = std::sqrt(st.dx * st.dx + st.dy * st.dy + st.dz * st.dz);
+    const double nrm[3] = {st.dx / dist, st.dy / dist, st.dz / dist};
+    const double force[3] = {f.fx, f.fy, f.fz};
+    if (add_i) {
+      w_scratch_[i] += -ci * f.fn;
+      add_tensor(w6_scratch_[i], ci, nrm, force);
+    }
+    w_scratch_[j] += -cj * f.fn;
+    add_tensor(w6_scratch_[j], cj, nrm, force);
   };
   for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
     for (std::uint32_t k = list.first[i]; k < list.first[i + 1]; ++k) {
@@ -92,6 +112,7 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
     const double u = p.vx[a] - vix, w = p.vz[a] - viz, v = p.vy[a];
     const double vv = u * u + v * v + w * w;
     const double W = w_scratch_[a];
+    const auto& W6 = w6_scratch_[a];
     const double rx = box.minimum_image(p.x[a] - xi, 0);
     const double ry = box.minimum_image(p.y[a] - yi, 1);
     const double rz = p.z[a] - zi;
@@ -110,11 +131,13 @@ void FlowField::sample(const Particles& p, const Box& box, const neighbor::Verle
       mv_[b] += q * m * v;
       mvv_[b] += q * m * vv;
       virial_[b] += q * W;
+      for (int k = 0; k < 6; ++k) virial_tensor_[k][b] += q * W6[k];
       touched[b] = 1;
     }
   }
   for (std::size_t b = 0; b < touched.size(); ++b) seen_[b] += touched[b];
   ++samples_;
+  ++stress_samples_;
 }
 
 std::vector<FieldBin> FlowField::bins() const {
@@ -133,6 +156,9 @@ std::vector<FieldBin> FlowField::bins() const {
       }
       o.packing_fraction = vol_[b] / (Vb * S);
       o.pressure = -virial_[b] / (3.0 * Vb * S);
+      const bool whole = stress_samples_ == samples_;
+      for (int k = 0; k < 6; ++k)
+        o.stress[k] = whole ? -virial_tensor_[k][b] / (Vb * S) : NAN;
       if (mass_[b] > 0) {
         // sum m |v - <v>|^2 = sum m |v|^2 - |sum m v|^2 / sum m
         const double mean2 = (mu_[b] * mu_[b] + mv_[b] * mv_[b] + mw_[b] * mw_[b]) / mass_[b];
@@ -146,19 +172,20 @@ std::vector<FieldBin> FlowField::bins() const {
 void FlowField::write_vti(const std::string& path, double time, const io::VtkOptions& o) const {
   const auto b = bins();
   io::CellArray vel{"velocity", 3, {}}, phi{"packing_fraction", 1, {}}, P{"pressure", 1, {}},
-      Pk{"pressure_kinetic", 1, {}}, n{"samples", 1, {}};
+      Pk{"pressure_kinetic", 1, {}}, sigma{"stress", 6, {}}, n{"samples", 1, {}};
   for (const auto& c : b) {
     vel.values.insert(vel.values.end(), {c.u, 0.0, c.w});
     phi.values.push_back(c.packing_fraction);
     P.values.push_back(c.pressure);
     Pk.values.push_back(c.pressure_kinetic);
+    sigma.values.insert(sigma.values.end(), c.stress.begin(), c.stress.end());
     n.values.push_back(static_cast<double>(c.samples));
   }
   io::ImageGrid g;
   g.cells = {nx_, 1, nz_};
   g.origin = {-0.5 * s_.length, -s_.slab_half_width, -0.5 * nz_ * dz_};
   g.spacing = {dx_, 2.0 * s_.slab_half_width, dz_};
-  if (!io::write_image_vti(path, g, {vel, phi, P, Pk, n}, time, o))
+  if (!io::write_image_vti(path, g, {vel, phi, P, Pk, sigma, n}, time, o))
     throw std::runtime_error("cannot write " + path);
 }
 
@@ -198,10 +225,13 @@ std::vector<PathPoint> FlowField::pathlines(double spacing, double z_max, double
 // mass-weighted relative to the intruder; packing fraction from sphere-bin
 // intersection volumes; pressure = -tr(sigma)/3 of the contact virial
 // stress; pressure_kinetic = (1/3V) sum m |v - <v>|^2 about the bin's mean
-// velocity (docs/microstructure.md).
+// velocity; stress_ab the contact stress tensor, compressive positive
+// (docs/microstructure.md).
 constexpr io::CsvColumn kFieldColumns[] = {
     {"x", "m"}, {"z", "m"}, {"u", "m/s"}, {"w", "m/s"}, {"packing_fraction", "1"},
     {"pressure", "Pa"}, {"samples", "1"}, {"pressure_kinetic", "Pa"},
+    {"stress_xx", "Pa"}, {"stress_yy", "Pa"}, {"stress_zz", "Pa"},
+    {"stress_xy", "Pa"}, {"stress_yz", "Pa"}, {"stress_xz", "Pa"},
 };
 
 void FlowField::write_csv(const std::string& path) const {
@@ -209,9 +239,11 @@ void FlowField::write_csv(const std::string& path) const {
   io::write_file_atomically(path, [&](std::ostream& f) {
     f << io::csv_header(kFieldColumns) << '\n';
     for (const auto& b : bins())
-      f << fmt::sprintf("%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g\n", b.x, b.z, b.u, b.w,
-                        b.packing_fraction, b.pressure, static_cast<unsigned long long>(b.samples),
-                        b.pressure_kinetic);
+      f << fmt::sprintf("%.9g,%.9g,%.9g,%.9g,%.6g,%.9g,%llu,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                        b.x, b.z, b.u, b.w, b.packing_fraction, b.pressure,
+                        static_cast<unsigned long long>(b.samples), b.pressure_kinetic,
+                        b.stress[0], b.stress[1], b.stress[2], b.stress[3], b.stress[4],
+                        b.stress[5]);
   });
 }
 
@@ -221,20 +253,29 @@ void FlowField::write_pathlines(const std::string& path, const std::vector<PathP
   measure::write_pathlines(path, lines);
 }
 
+// FLOWFLD3: the FLOWFLD2 layout (grid, samples, eight per-bin sums), then
+// the stress samples and the six tensor sums. A FLOWFLD2 state (written
+// before the tensor was recorded) still loads; its tensor starts empty and
+// the stress columns are NaN for that run (FieldBin::stress).
 std::string FlowField::serialize() const {
-  std::string s("FLOWFLD2");
+  std::string s("FLOWFLD3");
   s.append(reinterpret_cast<const char*>(&nx_), sizeof nx_);
   s.append(reinterpret_cast<const char*>(&nz_), sizeof nz_);
   s.append(reinterpret_cast<const char*>(&samples_), sizeof samples_);
   for (const auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_})
     s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+  s.append(reinterpret_cast<const char*>(&stress_samples_), sizeof stress_samples_);
+  for (const auto& v : virial_tensor_)
+    s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
   return s;
 }
 
 void FlowField::deserialize(const std::string& bytes) {
-  const std::size_t need = 8 + 2 * sizeof(int) + sizeof samples_ + 8 * vol_.size() * sizeof(double);
-  if (bytes.size() != need || bytes.compare(0, 8, "FLOWFLD2") != 0)
-    throw std::runtime_error("flow field state: wrong size or magic");
+  const std::size_t v2 = 8 + 2 * sizeof(int) + sizeof samples_ + 8 * vol_.size() * sizeof(double);
+  const std::size_t v3 = v2 + sizeof stress_samples_ + 6 * vol_.size() * sizeof(double);
+  const bool is3 = bytes.size() == v3 && bytes.compare(0, 8, "FLOWFLD3") == 0;
+  const bool is2 = bytes.size() == v2 && bytes.compare(0, 8, "FLOWFLD2") == 0;
+  if (!is3 && !is2) throw std::runtime_error("flow field state: wrong size or magic");
   std::size_t at = 8;
   int nx = 0, nz = 0;
   std::memcpy(&nx, bytes.data() + at, sizeof nx); at += sizeof nx;
@@ -244,6 +285,15 @@ void FlowField::deserialize(const std::string& bytes) {
   for (auto* v : {&vol_, &mass_, &mu_, &mw_, &virial_, &seen_, &mv_, &mvv_}) {
     std::memcpy(v->data(), bytes.data() + at, v->size() * sizeof(double));
     at += v->size() * sizeof(double);
+  }
+  stress_samples_ = 0;
+  for (auto& v : virial_tensor_) std::fill(v.begin(), v.end(), 0.0);
+  if (!is3) return;
+  std::memcpy(&stress_samples_, bytes.data() + at, sizeof stress_samples_);
+  at += sizeof stress_samples_;
+  for (auto& v : virial_tensor_) {
+    std::memcpy(v.data(), bytes.data() + at, v.size() * sizeof(double));
+    at += v.size() * sizeof(double);
   }
 }
 

@@ -23,6 +23,11 @@
 // P_kin = (1/3V) sum m |v - <v>|^2, with <v> the bin's time-mean velocity,
 // is written as its own column: in this dense flow (I ~ 0.04) it is of
 // order rho phi (gamma0 d)^2 ~ 1 Pa, a fraction of a per cent of P.
+// Stress: the symmetric contact stress itself, compressive positive,
+// s_ab = -(1/V) sum_p sum_c (r_pc,a f_c,b + r_pc,b f_c,a) / 2, with
+// r_pc = -c_p n (n the unit normal from the partner to p), so that
+// P = (s_xx + s_yy + s_zz) / 3; s_xz is the shear stress of the flow (the
+// walls move along x and are stacked along z).
 // The pair forces are recomputed from the neighbour list with the engine's
 // contact law (contact::hertz_mindlin) on a copy of the stored history and
 // dt = 0, i.e. the force of the current positions, velocities and
@@ -54,6 +59,10 @@ struct FieldBin {
   double packing_fraction = 0;
   double pressure = 0;         // Pa, contact virial, compressive positive
   double pressure_kinetic = 0; // Pa, velocity fluctuations about the bin's mean velocity
+  // Pa, contact stress, compressive positive, in ParaView's symmetric-tensor
+  // order xx, yy, zz, xy, yz, xz; NaN when the stress was not recorded over
+  // every sample (a run resumed from a checkpoint written before it was).
+  std::array<double, 6> stress{};
   std::uint64_t samples = 0;   // samples in which the bin held bed material
 };
 
@@ -87,7 +96,8 @@ class FlowField {
   void write_csv(const std::string& path) const;
   // The same field for ParaView (ImageData, cell data per bin: velocity
   // (u, 0, w) relative to the intruder, packing_fraction, pressure,
-  // pressure_kinetic, samples), in coordinates relative to the intruder
+  // pressure_kinetic, stress (6 components, symmetric tensor), samples), in
+  // coordinates relative to the intruder
   // centre, the slab |y| <= slab_half_width one cell thick.
   void write_vti(const std::string& path, double time, const io::VtkOptions& o) const;
   static void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines);
@@ -101,12 +111,19 @@ class FlowField {
   int nx_ = 0, nz_ = 0;
   double dx_ = 0, dz_ = 0;
   std::uint64_t samples_ = 0;
+  // Samples that recorded the stress tensor (all of them, except in a run
+  // resumed from a checkpoint without it).
+  std::uint64_t stress_samples_ = 0;
   // Per bin: volume, mass, x/z/y momentum (m^3, kg, kg m/s), trace virial
   // sum r.f (N m), samples with material, sum m |v|^2 (J x 2).
   std::vector<double> vol_, mass_, mu_, mw_, virial_, seen_, mv_, mvv_;
+  // Per bin: the symmetric virial sum (r_a f_b + r_b f_a)/2 (N m), in the
+  // order of FieldBin::stress.
+  std::array<std::vector<double>, 6> virial_tensor_;
   // Scratch, not state: the unit-sphere lattice and per-particle virials.
   std::vector<std::array<double, 3>> lattice_;
   std::vector<double> w_scratch_;
+  std::vector<std::array<double, 6>> w6_scratch_;
   std::vector<std::uint8_t> in_slab_;
 };
 

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <string>
 
 #include "../common/cli_support.hpp"
+#include "../common/csv.hpp"
 
 namespace fs = std::filesystem;
 using namespace granlift;
@@ -61,6 +63,48 @@ std::string without_provenance(const fs::path& p) {
     t.erase(a, b + 8 - a);
   }
   return t;
+}
+
+// Momentum balance in the steady gravity-free cell without body forces: the
+// time-mean contact stress of the bed away from the intruder carries the
+// walls' load, s_zz =
+// the wall pressure and -s_xz / s_zz = the walls' friction coefficient
+// (both from summary.json, measured on the walls), and its trace / 3 is the
+// pressure column. The field's stress is compressive positive, so the
+// shear of the base flow (top wall moving +x) is s_xz < 0.
+void expect_bulk_stress_carries_the_walls(const fs::path& run_dir, double tol_pressure,
+                                          double tol_mu) {
+  SCOPED_TRACE(run_dir.string());
+  std::ifstream in(run_dir / "field_xz.csv");
+  std::string line;
+  std::getline(in, line);
+  const auto head = test_support::split_csv(line);
+  auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin());
+  };
+  const std::size_t z = col("z"), phi = col("packing_fraction"), P = col("pressure"),
+                    sxx = col("stress_xx"), syy = col("stress_yy"), szz = col("stress_zz"),
+                    sxz = col("stress_xz");
+  ASSERT_LT(sxz, head.size()) << line;
+  double sum_zz = 0, sum_xz = 0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    const auto v = test_support::split_csv(line);
+    const double zz = std::stod(v[szz]);
+    EXPECT_NEAR((std::stod(v[sxx]) + std::stod(v[syy]) + zz) / 3.0, std::stod(v[P]),
+                1e-6 * std::abs(std::stod(v[P])) + 1e-6);
+    if (std::abs(std::stod(v[z])) < 0.01 || std::stod(v[phi]) < 0.4) continue;  // the intruder, the walls
+    sum_zz += zz;
+    sum_xz += std::stod(v[sxz]);
+    ++n;
+  }
+  ASSERT_GT(n, 20);
+  const auto m = nlohmann::json::parse(slurp(run_dir / "summary.json"))["measure"];
+  const double Pw = m["wall_pressure"]["mean"], mu = m["friction_coefficient"]["mean"];
+  std::printf("bulk s_zz %.1f Pa, wall pressure %.1f Pa; -s_xz/s_zz %.4f, walls' mu %.4f\n",
+              sum_zz / n, Pw, -sum_xz / sum_zz, mu);
+  EXPECT_NEAR(sum_zz / n, Pw, tol_pressure * Pw);
+  EXPECT_NEAR(-sum_xz / sum_zz, mu, tol_mu * mu);
 }
 
 }  // namespace
@@ -116,9 +160,12 @@ TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
     // field_bin = 1 d over l_x = 4 d_i = 4 d: 4 cells in x.
     EXPECT_EQ(vti["dimensions"][0], 5);
     EXPECT_EQ(vti["dimensions"][1], 2);
-    for (const char* a : {"cell:velocity", "cell:packing_fraction", "cell:pressure", "cell:pressure_kinetic"})
+    for (const char* a : {"cell:velocity", "cell:packing_fraction", "cell:pressure",
+                          "cell:pressure_kinetic", "cell:stress"})
       EXPECT_TRUE(vti["arrays"].contains(a)) << a << " " << vti.dump();
     EXPECT_EQ(vti["arrays"]["cell:velocity"]["components"], 3);
+    EXPECT_EQ(vti["arrays"]["cell:stress"]["components"], 6);
+    EXPECT_GT(vti["arrays"]["cell:stress"]["max"].get<double>(), 0.0);  // Pa, s_zz of the bed
     EXPECT_GT(vti["arrays"]["cell:packing_fraction"]["max"].get<double>(), 0.3);
     EXPECT_LT(vti["arrays"]["cell:packing_fraction"]["max"].get<double>(), 0.9);
     EXPECT_NE(vti["provenance"]["command_line"].get<std::string>().find("--resume"), std::string::npos);
@@ -135,5 +182,27 @@ TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
     EXPECT_EQ(pvd.back()["file"], "field_xz.vti");
     EXPECT_EQ(pvd.back()["part"], "2");
   }
+  fs::remove_all(d);
+}
+
+// A compacted, sheared tiny cell (0.3 s at P0, then fixed volume) without
+// the streamwise controller, whose body force would carry part of the shear
+// between the walls (with it, gain 0.1, the bulk -s_xz / s_zz is ~15 %
+// below the walls' mu here): the field's stress is the walls' within the
+// scatter of a 0.3 s average over one slab 4 x 1 d wide, whose layers'
+// s_zz differ by +-20 %: over seeds and checkpoint intervals the slab's s_zz
+// came within 16 % of the wall pressure and its -s_xz / s_zz within 15 % of
+// the walls' mu, so the test allows 20 % and 25 %: it catches a sign, a
+// factor two or a lost contact, and the unit tests (test_flow_field.cpp)
+// check the formula exactly.
+TEST(MicrostructureCli, BulkStressOfTheFieldCarriesTheWallLoad) {
+  const auto d = scratch("stress");
+  std::ofstream(d / "case.toml")
+      << "[intruder]\nsize_ratio = 1\n[flow]\nslip_velocity_scaled = 1.0\n"
+         "[domain]\nlength = 4\nwidth = 4\nheight = 16\n[controller]\nexclusion_radius = 1\n"
+         "gain = 0\n[run]\npressure_time = 0.3\nsettle_time = 0.05\nmeasure_time = 0.3\n"
+         "threads = 1\n[output]\ncheckpoint_interval = 0\n";
+  ASSERT_EQ(run("run " + (d / "case.toml").string() + " --quiet --out " + (d / "a").string()), 0);
+  expect_bulk_stress_carries_the_walls(d / "a", 0.20, 0.25);
   fs::remove_all(d);
 }

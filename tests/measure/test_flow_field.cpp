@@ -1,9 +1,12 @@
 // The xz flow field: sphere-bin volume sharing (packing fraction), mass-
-// weighted velocity, the contact-virial pressure against a hand-computed
-// Hertz contact, pathlines in a known shear field, serialisation.
+// weighted velocity, the contact-virial pressure and stress tensor against
+// hand-computed Hertz contacts, pathlines in a known shear field,
+// serialisation (with the older state without the tensor).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +14,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 #include "contact/material.hpp"
+#include "contact/pair_forces.hpp"
 #include "measure/flow_field.hpp"
 #include "neighbor/verlet_list.hpp"
 
@@ -150,6 +154,67 @@ TEST(FlowField, VirialPressureOfOneHertzContact) {
   EXPECT_NEAR(PV, Fn * dist / 3.0, 1e-9 * Fn * dist);
 }
 
+// The stress of one contact at rest along x: only s_xx, with sum_b s_xx V_b
+// = F_n dist (both spheres' lever arms c_i + c_j = dist), and the trace / 3
+// is the pressure of every bin.
+TEST(FlowField, StressTensorOfOneNormalContact) {
+  World w(0.1, 0.1);
+  w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0.04});
+  const double r = 0.2 * d, delta = 0.01 * r, dist = 2 * r - delta;
+  w.p.add(Kind::Bed, 0, r, 2500, {0.01, 0, 0});
+  w.p.add(Kind::Bed, 0, r, 2500, {0.01 + dist, 0, 0});
+  w.list.build(w.p, w.box, 0);
+  gm::FlowField f(settings(0.1, 0.06));
+  f.sample(w.p, w.box, w.list, w.mats, w.intruder());
+  const auto& c = w.mats.pair(0, 0);
+  const double Fn = 4.0 / 3.0 * c.youngs_eff * std::sqrt(0.5 * r * delta) * delta;
+  const double Vb = f.bin_dx() * f.bin_dz() * d;
+  std::array<double, 6> sV{};
+  for (const auto& b : f.bins()) {
+    for (int k = 0; k < 6; ++k) sV[k] += b.stress[k] * Vb;
+    EXPECT_NEAR((b.stress[0] + b.stress[1] + b.stress[2]) / 3.0, b.pressure,
+                1e-12 * std::abs(b.pressure) + 1e-9);
+  }
+  EXPECT_NEAR(sV[0], Fn * dist, 1e-9 * Fn * dist);
+  for (int k = 1; k < 6; ++k) EXPECT_NEAR(sV[k], 0.0, 1e-12 * Fn * dist) << k;
+}
+
+// A contact along z carrying a tangential spring force along x: with f the
+// force on the upper sphere (lever arm r = -c_i z^, the lower's +c_j z^ with
+// -f), sum r (x) f has zx part -dist f_x, so the compressive-positive
+// s_xz V = +(dist / 2) f_x, and s_zz V = dist f_z.
+TEST(FlowField, ShearStressOfATangentialContact) {
+  World w(0.1, 0.1);
+  w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0.04, 0, 0.04});
+  const double r = 0.2 * d, delta = 0.01 * r, dist = 2 * r - delta;
+  w.p.add(Kind::Bed, 0, r, 2500, {0.01, 0, 0.0});
+  w.p.add(Kind::Bed, 0, r, 2500, {0.01, 0, dist});
+  w.list.build(w.p, w.box, 0);
+  ASSERT_EQ(w.list.partner.size(), 1u);
+  // The stored tangential displacement of the pair: 0.2 % of r along x.
+  w.list.history[0] = 0.002 * r;
+  std::size_t i = 0;
+  while (w.list.first[i + 1] == w.list.first[i]) ++i;
+  const std::size_t j = w.list.partner[0];
+  const auto st = granlift::contact::pair_state(w.p, w.box, i, j);
+  double shear[3] = {w.list.history[0], 0, 0};
+  granlift::contact::PairForce pf;
+  ASSERT_TRUE(granlift::contact::hertz_mindlin(st, w.mats.pair(0, 0), 0.0, shear, pf));
+  // Force on the upper sphere.
+  const double sgn = w.p.z[i] > w.p.z[j] ? 1.0 : -1.0;
+  const double fx = sgn * pf.fx, fz = sgn * pf.fz;
+  ASSERT_GT(std::abs(fx), 1e-3 * std::abs(fz));
+  gm::FlowField f(settings(0.1, 0.06));
+  f.sample(w.p, w.box, w.list, w.mats, w.intruder());
+  const double Vb = f.bin_dx() * f.bin_dz() * d;
+  std::array<double, 6> sV{};
+  for (const auto& b : f.bins())
+    for (int k = 0; k < 6; ++k) sV[k] += b.stress[k] * Vb;
+  EXPECT_NEAR(sV[5], 0.5 * dist * fx, 1e-9 * std::abs(dist * fx));
+  EXPECT_NEAR(sV[2], dist * fz, 1e-9 * std::abs(dist * fz));
+  EXPECT_NEAR(sV[0], 0.0, 1e-12 * std::abs(dist * fz));
+}
+
 TEST(FlowField, PathlinesFollowAKnownShearFlow) {
   // A lattice of bed particles moving with u = gamma z: pathlines are
   // straight, x(t) = -L/2 + gamma z t above z = 0 (rightwards), from +L/2
@@ -192,13 +257,31 @@ TEST(FlowField, SerializeRoundTripAndCsv) {
   b.deserialize(a.serialize());
   EXPECT_EQ(a.serialize(), b.serialize());
   EXPECT_THROW(other.deserialize(a.serialize()), std::runtime_error);
+  // The state written before the stress tensor (FLOWFLD2: no tensor sums at
+  // the end) loads; the pressure stays, the stress is NaN for that run.
+  std::string old = a.serialize();
+  const std::size_t nbins = a.bins().size();
+  old.resize(old.size() - sizeof(std::uint64_t) - 6 * nbins * sizeof(double));
+  old.replace(0, 8, "FLOWFLD2");
+  gm::FlowField c(settings(0.1, 0.03));
+  c.deserialize(old);
+  c.sample(w.p, w.box, w.list, w.mats, w.intruder());
+  a.sample(w.p, w.box, w.list, w.mats, w.intruder());
+  for (std::size_t k = 0; k < nbins; ++k) {
+    EXPECT_EQ(c.bins()[k].pressure, a.bins()[k].pressure);
+    EXPECT_TRUE(std::isnan(c.bins()[k].stress[2]));
+    EXPECT_FALSE(std::isnan(a.bins()[k].stress[2]));
+  }
+  old.replace(0, 8, "FLOWFLD3");
+  EXPECT_THROW(c.deserialize(old), std::runtime_error);
   const auto path = std::filesystem::temp_directory_path() / "granlift_field_test.csv";
   a.write_csv(path.string());
   std::ifstream in(path);
   std::string h, row;
   std::getline(in, h);
   std::getline(in, row);
-  EXPECT_EQ(h, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic");
+  EXPECT_EQ(h, "x,z,u,w,packing_fraction,pressure,samples,pressure_kinetic,stress_xx,stress_yy,"
+               "stress_zz,stress_xy,stress_yz,stress_xz");
   EXPECT_NE(row.rfind("#", 0), 0u) << row;  // no comment rows
   std::ifstream uj(std::filesystem::temp_directory_path() / "granlift_field_test.units.json");
   std::stringstream us;
