@@ -136,7 +136,7 @@ TEST(FlowField, KineticPressureFromFluctuationsAboutTheBinMean) {
   EXPECT_NEAR(sum, v.p.mass[1] * (0.1 * 0.1 + 0.1 * 0.1), 1e-9 * v.p.mass[1]);
 }
 
-TEST(FlowField, VirialPressureOfOneHertzContact) {
+TEST(FlowField, VirialPressureAndStressOfOneHertzContact) {
   World w(0.1, 0.1);
   w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0.04});
   const double r = 0.2 * d, delta = 0.01 * r, dist = 2 * r - delta;
@@ -152,22 +152,9 @@ TEST(FlowField, VirialPressureOfOneHertzContact) {
   for (const auto& b : f.bins()) PV += b.pressure * f.bin_dx() * f.bin_dz() * d;
   EXPECT_GT(Fn, 0);
   EXPECT_NEAR(PV, Fn * dist / 3.0, 1e-9 * Fn * dist);
-}
-
-// The stress of one contact at rest along x: only s_xx, with sum_b s_xx V_b
-// = F_n dist (both spheres' lever arms c_i + c_j = dist), and the trace / 3
-// is the pressure of every bin.
-TEST(FlowField, StressTensorOfOneNormalContact) {
-  World w(0.1, 0.1);
-  w.p.add(Kind::Intruder, 0, 0.5 * d, 2500, {0, 0, 0.04});
-  const double r = 0.2 * d, delta = 0.01 * r, dist = 2 * r - delta;
-  w.p.add(Kind::Bed, 0, r, 2500, {0.01, 0, 0});
-  w.p.add(Kind::Bed, 0, r, 2500, {0.01 + dist, 0, 0});
-  w.list.build(w.p, w.box, 0);
-  gm::FlowField f(settings(0.1, 0.06));
-  f.sample(w.p, w.box, w.list, w.mats, w.intruder());
-  const auto& c = w.mats.pair(0, 0);
-  const double Fn = 4.0 / 3.0 * c.youngs_eff * std::sqrt(0.5 * r * delta) * delta;
+  // The stress tensor of the contact along x: only s_xx, with sum_b s_xx V_b
+  // = F_n dist (the lever arms c_i + c_j = dist), and in every bin the trace
+  // / 3 is the pressure.
   const double Vb = f.bin_dx() * f.bin_dz() * d;
   std::array<double, 6> sV{};
   for (const auto& b : f.bins()) {
