@@ -2,11 +2,13 @@
 # The paper-phase campaign (examples/paper-campaign.toml, docs/validation.md)
 # across machines and sessions. Its runs live in runs/campaign (ignored);
 # the record of each finished case (summary.json, case.toml, provenance.json:
-# what the gather and the report read) is kept in validation/campaign/, so
+# what the gather and the report read) and the fluid solution's tables
+# (fluid/: forces per slip, surface maps) are kept in validation/campaign/, so
 # that a fresh checkout continues where the last one stopped.
 #
 #   bash scripts/campaign.sh restore   # validation/campaign -> runs/campaign (finished cases are skipped)
 #   bash scripts/campaign.sh run       # restore, then the sweep in the background (nice, 2 jobs)
+#   bash scripts/campaign.sh fluid     # the fluid analogue of the base case (Sec. 3.3) into runs/campaign/fluid
 #   bash scripts/campaign.sh save      # runs/campaign -> validation/campaign (finished cases only)
 #   bash scripts/campaign.sh report    # gather, report.html, and docs/validation.md
 #
@@ -37,12 +39,28 @@ copy_finished() {  # from to: every case of `from` with a summary.json that `to`
   echo "$n"
 }
 
+# The fluid solution's tables (the flow-field and pathline tables, ~1 MB a
+# slip, are made again by `fluid`).
+copy_fluid() {  # from to
+  [ -f "$1/fluid/fluid.csv" ] || return 0
+  mkdir -p "$2/fluid"
+  cp "$1"/fluid/fluid.csv "$1"/fluid/fluid.units.json "$2/fluid/"
+  cp "$1"/fluid/fluid_surface_*.csv "$1"/fluid/fluid_surface_*.units.json "$2/fluid/" 2>/dev/null || true
+}
+
 case "${1:-}" in
   restore)
     echo "campaign: restored $(copy_finished "$keep" "$out") finished cases from $keep into $out"
+    [ -f "$out/fluid/fluid.csv" ] || copy_fluid "$keep" "$out"
     ;;
   save)
     echo "campaign: saved $(copy_finished "$out" "$keep") finished cases from $out into $keep"
+    copy_fluid "$out" "$keep"
+    ;;
+  fluid)
+    # The paper's CFD (Sec. 3.3, Figs. 2, 6, 9-14) is of the base case, R = 3.
+    OMP_NUM_THREADS=1 nice -n 5 "$exe" fluid examples/paper-base.toml \
+      --slip "${FLUID_SLIPS:-0,0.05,0.1,0.2,0.3,0.5}" --out "$out/fluid"
     ;;
   run)
     "$0" restore

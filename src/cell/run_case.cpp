@@ -250,6 +250,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, const
   nlohmann::json j = run_summary(cell, samples, profile, perf);
   j["adaptive_measure"] = adaptive.summary(cell, samples);
   j["case"] = io::case_to_json(c);  // the case as given (adaptive_measure says how long phase 3 ran)
+  j["neighbourhood"] = measure::to_json(micro.neighbourhood(c.flow.slip_velocity, sc0.d));
   if (domain) {
     // Each rank's share, summed over the ranks: the means per rank.
     const auto st = domain->statistics();

@@ -139,7 +139,11 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
   j["units"] = {{"lift", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
                 {"angular_velocity", "rad/s"}, {"time", "s"}, {"scaled", "-"},
                 {"drag_law", "-"}, {"derived.viscosity", "Pa s"}, {"derived.lift_scale", "N"},
-                {"derived.slip_scale", "m/s"}, {"derived.controller_gain", "kg/s"}};
+                {"derived.slip_scale", "m/s"}, {"derived.controller_gain", "kg/s"},
+                {"neighbourhood.trailing_packing_fraction", "1"},
+                {"neighbourhood.leading_abs_P_z", "Pa"},
+                {"neighbourhood.trailing_min_pressure", "Pa"}, {"neighbourhood.abs_P_z", "N"},
+                {"neighbourhood.abs_tau_z", "N"}, {"neighbourhood.abs_tau_z_over_abs_P_z", "1"}};
   return j;
 }
 

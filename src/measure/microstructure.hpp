@@ -15,6 +15,7 @@
 #include "core/particles.hpp"
 #include "io/vtk.hpp"
 #include "measure/flow_field.hpp"
+#include "measure/neighbourhood.hpp"
 #include "measure/surface_map.hpp"
 #include "neighbor/verlet_list.hpp"
 
@@ -60,6 +61,12 @@ class Microstructure {
   // (snapshots: particles part 0, walls part 1; at `time` the cell, part 1,
   // and the field, part 2).
   void write_outputs(double time, const Box& box, double half_gap) const;
+  // The surroundings' scalars of the maps so far (measure/neighbourhood.hpp),
+  // with the trailing region one bed diameter `d` wide.
+  NeighbourhoodScalars neighbourhood(double slip_velocity, double d) const {
+    return neighbourhood_scalars(surface_.bins(), field_.bins(), s_.intruder_radius, d,
+                                 slip_velocity);
+  }
 
   const SurfaceMap& surface() const { return surface_; }
   const FlowField& field() const { return field_; }
