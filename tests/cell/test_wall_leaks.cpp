@@ -7,26 +7,17 @@
 
 #include "cell/shear_cell.hpp"
 #include "io/case.hpp"
+#include "../common/tiny_case.hpp"
 
 using namespace granlift;
 
 namespace {
-const char* kSmallCase = R"(
-[intruder]
-size_ratio = 1
-[domain]
-length = 4
-width = 4
-height = 16
-[controller]
-exclusion_radius = 1
-[run]
-threads = 1
-)";
+// A fresh cell of the tiny case: its geometry is all these tests read.
+io::CaseSpec small_case() { return io::parse_case(test_support::tiny_case_toml(), "test"); }
 }  // namespace
 
 TEST(WallLeaks, NoneInAFreshCellThenCountedByWhereTheyAre) {
-  const io::CaseSpec c = io::parse_case(kSmallCase, "test");
+  const io::CaseSpec c = small_case();
   cell::ShearCell cell(c);
   auto w = cell.wall_leaks();
   EXPECT_EQ(w.in_walls, 0u);
@@ -48,7 +39,7 @@ TEST(WallLeaks, OuterWallLayerHasNoHoleASmallBedParticleFitsThrough) {
   // A bed sphere crosses the outer layer's plane only through a hole where a
   // disk of its radius fits between the wall discs (2D distance >= r + r_w
   // to all): none may exist for the smallest bed radius, 0.45 d.
-  const io::CaseSpec c = io::parse_case(kSmallCase, "test");
+  const io::CaseSpec c = small_case();
   cell::ShearCell cell(c);
   const auto& p = cell.sim().particles;
   const auto& box = cell.sim().box;

@@ -28,7 +28,7 @@ using test_support::slurp;
 
 namespace {
 
-// The issue's tiny.toml: about 150 particles, 0.09 s.
+// The fault corpus's tiny cell: about 150 particles, 0.09 s.
 const char* kTiny = R"([intruder]
 size_ratio = 1
 [domain]
@@ -221,6 +221,8 @@ TEST(FaultCorpusCli, AFullDiskLeavesNoTemporaryOrEmptyFiles) {
   for (const auto& [name, size] : files) {
     EXPECT_EQ(name.find(".tmp"), std::string::npos) << name;
     EXPECT_NE(name, "summary.json");
-    if (name == "case.resolved.toml") EXPECT_GT(size, 0u);
+    if (name == "case.resolved.toml") {
+      EXPECT_GT(size, 0u);
+    }
   }
 }

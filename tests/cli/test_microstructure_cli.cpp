@@ -19,34 +19,12 @@
 
 #include "../common/cli_support.hpp"
 #include "../common/csv.hpp"
+#include "../common/tiny_case.hpp"
 
 namespace fs = std::filesystem;
 using namespace granlift;
 
 namespace {
-
-const char* kTinyCase = R"(
-[intruder]
-size_ratio = 1
-[flow]
-slip_velocity_scaled = 1.0
-[domain]
-length = 4
-width = 4
-height = 12
-[controller]
-exclusion_radius = 1
-[run]
-pressure_time = 0.05
-settle_time = 0.02
-measure_time = 0.3
-threads = 1
-[output]
-checkpoint_interval = 0.02
-snapshot_interval = 0.1
-surface_bins = 96
-field_bin = 1.0
-)";
 
 fs::path scratch(const std::string& name) { return test_support::scratch("micro-" + name); }
 int run(const std::string& args) { return test_support::run_granlift(args); }
@@ -111,7 +89,7 @@ void expect_bulk_stress_carries_the_walls(const fs::path& run_dir, double tol_pr
 
 TEST(MicrostructureCli, KilledRunResumesWithIdenticalMaps) {
   const auto d = scratch("resume");
-  std::ofstream(d / "case.toml") << kTinyCase;
+  std::ofstream(d / "case.toml") << test_support::tiny_microstructure_case_toml(0.3);
   const std::string c = (d / "case.toml").string();
   const fs::path a = d / "a", b = d / "b";
   ASSERT_EQ(run("run " + c + " --quiet --out " + a.string()), 0);
@@ -204,5 +182,14 @@ TEST(MicrostructureCli, BulkStressOfTheFieldCarriesTheWallLoad) {
          "threads = 1\n[output]\ncheckpoint_interval = 0\n";
   ASSERT_EQ(run("run " + (d / "case.toml").string() + " --quiet --out " + (d / "a").string()), 0);
   expect_bulk_stress_carries_the_walls(d / "a", 0.20, 0.25);
+  // The surroundings' scalars of the same maps (values in
+  // tests/measure/test_neighbourhood.cpp): a dense bed behind a slow
+  // intruder, the vertical shear traction a fraction of the normal one.
+  const auto nb = nlohmann::json::parse(slurp(d / "a" / "summary.json"))["neighbourhood"];
+  EXPECT_GT(nb["trailing_bins"].get<int>(), 0) << nb.dump();
+  EXPECT_GT(nb["trailing_packing_fraction"].get<double>(), 0.3) << nb.dump();
+  EXPECT_GT(nb["leading_abs_P_z"].get<double>(), 0.0) << nb.dump();
+  EXPECT_GT(nb["abs_tau_z_over_abs_P_z"].get<double>(), 0.0) << nb.dump();
+  EXPECT_LT(nb["abs_tau_z_over_abs_P_z"].get<double>(), 1.0) << nb.dump();
   fs::remove_all(d);
 }

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_support.hpp"
+#include "../common/tiny_case.hpp"
 #include "contact/pair_sweep.hpp"
 
 namespace fs = std::filesystem;
@@ -22,25 +23,7 @@ using namespace granlift;
 
 namespace {
 
-const char* kTinyCase = R"(
-[intruder]
-size_ratio = 1
-[flow]
-slip_velocity_scaled = 1.0
-[domain]
-length = 4
-width = 4
-height = 16
-[controller]
-exclusion_radius = 1
-[run]
-pressure_time = 0.15
-settle_time = 0.02
-measure_time = 0.3
-threads = 1
-[output]
-checkpoint_interval = 0.02
-)";
+const std::string kTinyCase = test_support::tiny_case_toml();
 
 fs::path scratch(const std::string& name) { return test_support::scratch("run-" + name); }
 int run(const std::string& args) { return test_support::run_granlift(args); }

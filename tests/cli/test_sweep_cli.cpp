@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../common/cli_support.hpp"
+#include "../common/tiny_case.hpp"
 
 namespace {
 
@@ -76,12 +77,11 @@ fs::path study_file(const fs::path& dir, int n) {
   return p;
 }
 
-std::vector<std::string> read_lines(const fs::path& p) {
-  std::vector<std::string> out;
-  std::ifstream in(p);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
+using ::granlift::test_support::read_lines;
+
+// The tiny study of tests/data with a 0.002 s measure phase: 2 samples per
+// case, too few for a standard error.
+std::string tiny_study() { return ::granlift::test_support::tiny_study_toml(0.002); }
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "output: " << (text)
 
@@ -178,22 +178,7 @@ TEST(SweepCli, EndToEndWithTheRealRunner) {
   // No GRANLIFT_RUNNER: the sweep runs this binary's own `granlift run` on
   // tiny cases (128 particles, 400 steps: well under a second each).
   const auto dir = sweep_dir("self");
-  std::ofstream(dir / "tiny.toml") << R"(
-[base]
-intruder.size_ratio = 1
-controller.gain = 0
-domain.length = 4
-domain.width = 4
-domain.height = 6
-run.pressure_time = 0.001
-run.settle_time = 0.001
-run.measure_time = 0.002
-run.sample_interval = 0.001
-output.checkpoint_interval = 0
-[[axis]]
-key = "flow.slip_velocity_scaled"
-values = [0, 1]
-)";
+  std::ofstream(dir / "tiny.toml") << tiny_study();
   const auto r = sh("timeout 300 env -u GRANLIFT_RUNNER " + q(GRANLIFT_BINARY) + " sweep " +
                     q(dir / "tiny.toml") + " --out " + q(dir / "o") + " --jobs 2");
   std::vector<fs::path> logs;
@@ -318,22 +303,7 @@ TEST(SweepCli, PreparedCommandListRunsTheRealBinaryAndGatherFindsTheResults) {
   // run as a shell command, as parallel runs it; the case script calls this
   // binary's own `granlift run` on tiny cases.
   const auto dir = sweep_dir("prepself");
-  std::ofstream(dir / "tiny.toml") << R"(
-[base]
-intruder.size_ratio = 1
-controller.gain = 0
-domain.length = 4
-domain.width = 4
-domain.height = 6
-run.pressure_time = 0.001
-run.settle_time = 0.001
-run.measure_time = 0.002
-run.sample_interval = 0.001
-output.checkpoint_interval = 0
-[[axis]]
-key = "flow.slip_velocity_scaled"
-values = [0, 1]
-)";
+  std::ofstream(dir / "tiny.toml") << tiny_study();
   const auto p = dir / "p";
   auto r = sweep(q(dir / "tiny.toml") + " --prepare " + q(p) + " --threads 1");
   ASSERT_EQ(r.rc, 0) << r.out;

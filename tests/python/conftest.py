@@ -10,48 +10,22 @@ SOURCE_DIR = os.environ.get("GRANLIFT_SOURCE_DIR",
                             os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BINARY = os.environ.get("GRANLIFT_BINARY", os.path.join(SOURCE_DIR, "build", "granlift"))
 
-# The smallest cell worth simulating (tests/common/tiny_case.hpp, with the
-# microstructure outputs on): R = 1 in a 4 x 4 x 12 d_i box, short phases.
-TINY_CASE = """
-[intruder]
-size_ratio = 1
-[flow]
-slip_velocity_scaled = 1.0
-[domain]
-length = 4
-width = 4
-height = 12
-[controller]
-exclusion_radius = 1
-[run]
-pressure_time = 0.05
-settle_time = 0.02
-measure_time = 0.1
-threads = 1
-[output]
-checkpoint_interval = 0.02
-snapshot_interval = 0.1
-surface_bins = 96
-field_bin = 1.0
-"""
+# The tiny fixtures that the C++ tests share (tests/common/tiny_case.hpp
+# reads the same files).
+DATA_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 
-# A study of two tiny cases (as tests/cli/test_sweep_cli.cpp).
-TINY_STUDY = """
-[base]
-intruder.size_ratio = 1
-controller.gain = 0
-domain.length = 4
-domain.width = 4
-domain.height = 6
-run.pressure_time = 0.001
-run.settle_time = 0.001
-run.measure_time = 0.004
-run.sample_interval = 0.001
-output.checkpoint_interval = 0
-[[axis]]
-key = "flow.slip_velocity_scaled"
-values = [0, 1]
-"""
+
+def _data(name):
+    with open(os.path.join(DATA_DIR, name)) as f:
+        return f.read()
+
+
+# The tiny cell with the microstructure outputs on: R = 1 in a 4 x 4 x 12
+# d_i box, short phases (measure_time = 0.1).
+TINY_CASE = _data("tiny-microstructure-case.toml")
+
+# A study of two tiny cases (slips u*_s = 0 and 1, measure_time = 0.004).
+TINY_STUDY = _data("tiny-study.toml")
 
 
 def granlift(*args, cwd=None, env=None):

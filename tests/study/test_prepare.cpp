@@ -8,71 +8,28 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../common/cli_support.hpp"
 #include "io/case.hpp"
 #include "study/gather.hpp"
 #include "study/prepare.hpp"
 #include "study/sweep.hpp"
+#include "stand_in_runner.hpp"
 
 namespace fs = std::filesystem;
 namespace st = granlift::study;
+using namespace granlift::test_support;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("granlift_prepare_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines(const fs::path& p) {
-  std::vector<std::string> out;
-  std::ifstream in(p);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-// Plays `granlift run CASE --out DIR [--resume]`: appends "<case> <fresh|resume>
-// <OMP_NUM_THREADS>" to DIR/../../calls.txt, then runs `body` ($out = DIR).
-fs::path write_runner(const fs::path& dir, const std::string& body) {
-  const fs::path p = dir / "runner.sh";
-  std::ofstream(p) << "#!/bin/sh\n"
-                      "out=\"$4\"; case=$(basename \"$out\"); mode=fresh\n"
-                      "[ \"$1\" = run ] || { echo \"bad args: $*\"; exit 9; }\n"
-                      "[ \"$5\" = --resume ] && mode=resume\n"
-                      "echo \"$case $mode $OMP_NUM_THREADS\" >> \"$out/../../calls.txt\"\n"
-                   << body << "\n";
-  fs::permissions(p, fs::perms::owner_all);
-  return p;
-}
-
-const char* kWriteSummary =
-    "printf '{\"case\": {\"flow\": {\"pressure\": 1000}}, \"measure\": {\"lift\": {\"mean\": 1.5, "
-    "\"sem\": 0.1}}}' > \"$out/summary.json\"\n";
-
-st::Study study_of(int n) {
-  std::string values;
-  for (int i = 0; i < n; ++i) values += (i ? ", " : "") + std::to_string(i);
-  return st::parse_study("[[axis]]\nkey = \"flow.slip_velocity_scaled\"\nvalues = [" + values + "]\n",
-                         "s.toml", fs::temp_directory_path());
-}
+fs::path fresh_dir(const std::string& name) { return scratch("prepare-" + name); }
 
 st::PrepareOptions options(const fs::path& out, const fs::path& runner, int ranks = 1, int threads = 1) {
   st::PrepareOptions o;
@@ -83,19 +40,9 @@ st::PrepareOptions options(const fs::path& out, const fs::path& runner, int rank
   return o;
 }
 
-struct Shell {
-  int rc = -1;
-  std::string out;
-};
 // Runs a shell command (no GRANLIFT_RUNNER from outside); stdout + stderr.
-Shell sh(const std::string& cmd) {
-  Shell r;
-  FILE* p = ::popen(("env -u GRANLIFT_RUNNER " + cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = ::pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+CommandResult sh(const std::string& cmd) {
+  return capture("env -u GRANLIFT_RUNNER " + cmd);
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
@@ -121,8 +68,8 @@ TEST(Prepare, WritesEveryCaseTheCaseListTheArrayScriptAndTheCommandList) {
     EXPECT_DOUBLE_EQ(back.flow.slip_velocity, c.spec.flow.slip_velocity);
     EXPECT_EQ(back.run.threads, 2);  // --threads
   }
-  EXPECT_EQ(lines(out / "cases.txt"), names);  // array task i = line i + 1, in study order
-  const auto cmds = lines(out / "commands.txt");
+  EXPECT_EQ(read_lines(out / "cases.txt"), names);  // array task i = line i + 1, in study order
+  const auto cmds = read_lines(out / "commands.txt");
   ASSERT_EQ(cmds.size(), 3u);
   EXPECT_EQ(cmds[1], "bash " + q(out / "run_case.sh") + " " + q(names[1]));
   EXPECT_TRUE(fs::exists(out / "study.json"));
@@ -171,7 +118,7 @@ TEST(Prepare, TheCaseScriptSkipsFinishedResumesCheckpointedAndStartsTheRest) {
     EXPECT_EQ(r.rc, 0) << r.out;
   }
   EXPECT_EQ(slurp(c0 / "summary.json"), "{}");  // not re-run
-  const auto calls = lines(out / "calls.txt");
+  const auto calls = read_lines(out / "calls.txt");
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_EQ(calls[0], s.cases[1].name + " resume 3");
   EXPECT_EQ(calls[1], s.cases[2].name + " fresh 3");
@@ -182,7 +129,7 @@ TEST(Prepare, TheCaseScriptSkipsFinishedResumesCheckpointedAndStartsTheRest) {
   const auto again = sh("bash " + q(out / "run_case.sh") + " " + q(s.cases[2].name));
   EXPECT_EQ(again.rc, 0);
   EXPECT_HAS(again.out, "finished already");
-  EXPECT_EQ(lines(out / "calls.txt").size(), 2u);
+  EXPECT_EQ(read_lines(out / "calls.txt").size(), 2u);
   // An unknown name is bad input.
   const auto bad = sh("bash " + q(out / "run_case.sh") + " no_such_case");
   EXPECT_EQ(bad.rc, 2);
@@ -227,7 +174,7 @@ TEST(Prepare, ACaseRunsOnceAtATime) {
   ::close(fd);
   r = sh("bash " + q(out / "run_case.sh") + " " + q(s.cases[0].name));
   EXPECT_EQ(r.rc, 0) << r.out;
-  EXPECT_EQ(lines(out / "calls.txt").size(), 1u);
+  EXPECT_EQ(read_lines(out / "calls.txt").size(), 1u);
 }
 
 TEST(Prepare, TheArrayScriptRunsLineIPlusOneOfTheCaseList) {
@@ -237,8 +184,8 @@ TEST(Prepare, TheArrayScriptRunsLineIPlusOneOfTheCaseList) {
   st::prepare_study(s, options(out, write_runner(dir, kWriteSummary)));
   auto r = sh("SLURM_ARRAY_JOB_ID=77 SLURM_ARRAY_TASK_ID=2 bash " + q(out / "sweep.sbatch"));
   EXPECT_EQ(r.rc, 0) << r.out;
-  ASSERT_EQ(lines(out / "calls.txt").size(), 1u);
-  EXPECT_EQ(lines(out / "calls.txt")[0], s.cases[2].name + " fresh 1");
+  ASSERT_EQ(read_lines(out / "calls.txt").size(), 1u);
+  EXPECT_EQ(read_lines(out / "calls.txt")[0], s.cases[2].name + " fresh 1");
   EXPECT_HAS(slurp(out / "cases" / s.cases[2].name / "log.txt"), "(slurm job 77_2)");
   r = sh("SLURM_ARRAY_TASK_ID=3 bash " + q(out / "sweep.sbatch"));
   EXPECT_EQ(r.rc, 2);
@@ -251,14 +198,14 @@ TEST(Prepare, TheCommandListRunLineByLineFinishesTheStudyForGather) {
   const auto out = dir / "out";
   st::prepare_study(s, options(out, write_runner(dir, kWriteSummary)));
   // GNU parallel runs each line as a shell command.
-  for (const auto& l : lines(out / "commands.txt")) {
+  for (const auto& l : read_lines(out / "commands.txt")) {
     const auto r = sh("sh -c " + q(l));
     EXPECT_EQ(r.rc, 0) << l << ": " << r.out;
   }
   const auto g = st::gather(out, &s);
   EXPECT_EQ(g.rows, 3);
   EXPECT_EQ(g.done, 3);
-  const auto rows = lines(out / "results.csv");
+  const auto rows = read_lines(out / "results.csv");
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].rfind("name,status,groups,", 0), 0u);
   for (int i = 1; i <= 3; ++i) EXPECT_HAS(rows[i], ",done,main,");
@@ -285,7 +232,7 @@ TEST(Prepare, PreparingAgainCountsWhatIsLeftAndKeepsACheckpointsThreads) {
   EXPECT_EQ(granlift::io::load_case((c1 / "case.toml").string()).run.threads, 2);
   EXPECT_EQ(granlift::io::load_case((out / "cases" / s.cases[2].name / "case.toml").string()).run.threads, 4);
   EXPECT_EQ(slurp(c0 / "case.toml"), c0_case);  // finished: untouched
-  EXPECT_EQ(lines(out / "cases.txt").size(), 3u);   // every case keeps its array index
+  EXPECT_EQ(read_lines(out / "cases.txt").size(), 3u);   // every case keeps its array index
 }
 
 TEST(Prepare, RefusesWhatSlurmCannotTakeAndALockedDirectory) {

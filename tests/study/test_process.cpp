@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "../common/cli_support.hpp"
 #include "study/process.hpp"
 
 namespace fs = std::filesystem;
@@ -20,19 +21,8 @@ namespace st = granlift::study;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("granlift_process_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path fresh_dir(const std::string& name) { return granlift::test_support::scratch("process-" + name); }
+using granlift::test_support::slurp;
 
 st::ProcessSpec sh(const std::string& script) {
   st::ProcessSpec p;
@@ -84,7 +74,7 @@ TEST(Process, OutputIsAppendedToTheLogWithTheGivenEnvironment) {
   p.stdin_from_null = true;
   p.env = {{"GRANLIFT_PROCESS_TEST", "child"}, {"OTHER", "2"}};
   EXPECT_TRUE(st::run_process(p).succeeded());
-  EXPECT_EQ(read(log), "before\nout child 2\nerr\nno-stdin\n");
+  EXPECT_EQ(slurp(log), "before\nout child 2\nerr\nno-stdin\n");
   EXPECT_STREQ(std::getenv("GRANLIFT_PROCESS_TEST"), "parent");  // the parent's is unchanged
   ::unsetenv("GRANLIFT_PROCESS_TEST");
 }

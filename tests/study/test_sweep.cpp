@@ -24,61 +24,25 @@
 #include "study/dry_run.hpp"
 #include "study/gather.hpp"
 #include "study/sweep.hpp"
+#include "stand_in_runner.hpp"
 
 namespace fs = std::filesystem;
 namespace st = granlift::study;
+using namespace granlift::test_support;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("granlift_sweep_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-// A stand-in for `granlift run CASE --out DIR [--resume]`. It appends
-// "<case> <fresh|resume> <OMP_NUM_THREADS>" to DIR/../../calls.txt, then runs
-// `body` (with $out = DIR and $case = its case name).
-fs::path write_runner(const fs::path& dir, const std::string& body) {
-  const fs::path p = dir / "runner.sh";
-  std::ofstream(p) << "#!/bin/sh\n"
-                      "out=\"$4\"; case=$(basename \"$out\"); mode=fresh\n"
-                      "[ \"$1\" = run ] || { echo \"bad args: $*\"; exit 9; }\n"
-                      "[ \"$5\" = --resume ] && mode=resume\n"
-                      "echo \"$case $mode $OMP_NUM_THREADS\" >> \"$out/../../calls.txt\"\n"
-                   << body << "\n";
-  fs::permissions(p, fs::perms::owner_all);
-  return p;
-}
-
-const char* kWriteSummary =
-    "printf '{\"case\": {\"flow\": {\"pressure\": 1000}}, \"measure\": {\"lift\": {\"mean\": 1.5, "
-    "\"sem\": 0.1}}}' > \"$out/summary.json\"\n";
-
-std::vector<std::string> lines(const fs::path& p) {
-  std::vector<std::string> out;
-  std::ifstream in(p);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
+fs::path fresh_dir(const std::string& name) { return scratch("sweep-" + name); }
 
 std::map<std::string, std::string> calls_by_case(const fs::path& dir) {
   std::map<std::string, std::string> m;  // case -> "fresh"/"resume" (last call)
-  for (const auto& l : lines(dir / "calls.txt")) {
+  for (const auto& l : read_lines(dir / "calls.txt")) {
     std::istringstream is(l);
     std::string c, mode;
     is >> c >> mode;
     m[c] += (m[c].empty() ? "" : ",") + mode;
   }
   return m;
-}
-
-st::Study study_of(int n) {
-  std::string values;
-  for (int i = 0; i < n; ++i) values += (i ? ", " : "") + std::to_string(i);
-  return st::parse_study("[[axis]]\nkey = \"flow.slip_velocity_scaled\"\nvalues = [" + values + "]\n",
-                         "s.toml", fs::temp_directory_path());
 }
 
 st::SweepOptions options(const fs::path& out, const fs::path& runner, int jobs = 1) {
@@ -90,8 +54,6 @@ st::SweepOptions options(const fs::path& out, const fs::path& runner, int jobs =
   o.poll_seconds = 0.01;
   return o;
 }
-
-using granlift::test_support::split_csv;
 
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << "text: " << (msg)
 
@@ -137,7 +99,7 @@ TEST(Sweep, ThreadsAreCoresOverJobsUnlessTheCaseSetsThem) {
   auto s = st::parse_study("[base]\nrun.threads = 3\n", "s.toml", fs::temp_directory_path());
   std::ostringstream progress;
   st::run_sweep(s, options(dir / "out", runner, 1), progress);
-  const auto l = lines(dir / "out" / "calls.txt");
+  const auto l = read_lines(dir / "out" / "calls.txt");
   ASSERT_EQ(l.size(), 1u);
   EXPECT_EQ(l[0].substr(l[0].size() - 2), " 3");  // OMP_NUM_THREADS=3
 }
@@ -208,7 +170,7 @@ TEST(Sweep, NeverRunsMoreThanJobsAtOnce) {
   const auto rep = st::run_sweep(study_of(6), options(dir / "out", runner, 2), progress);
   EXPECT_EQ(rep.succeeded, 6);
   int peak = 0;
-  for (const auto& l : lines(dir / "out" / "concurrency.txt")) peak = std::max(peak, std::stoi(l));
+  for (const auto& l : read_lines(dir / "out" / "concurrency.txt")) peak = std::max(peak, std::stoi(l));
   EXPECT_EQ(peak, 2);
 }
 
@@ -297,7 +259,7 @@ TEST(Gather, FlattensEverySummaryIntoOneTable) {
   EXPECT_EQ(rep.done, 2);
   ASSERT_EQ(rep.problems.size(), 1u);
   EXPECT_HAS(rep.problems[0], "e_bad");
-  const auto l = lines(dir / "results.csv");
+  const auto l = read_lines(dir / "results.csv");
   ASSERT_EQ(l.size(), 7u);
   const auto header = split_csv(l[0]);
   // Fixed columns, the case in case-file order, then the rest sorted.
@@ -361,7 +323,7 @@ values = [1, 2]
   st::run_sweep(s, options(dir / "out", runner), progress);
   // Without the study, gather reads DIR/study.json.
   st::gather(dir / "out", nullptr);
-  const auto l = lines(dir / "out" / "results.csv");
+  const auto l = read_lines(dir / "out" / "results.csv");
   ASSERT_EQ(l.size(), 3u);
   EXPECT_HAS(l[1] + l[2], ",done,a;b,");
   EXPECT_HAS(l[1] + l[2], ",done,b,");
@@ -406,7 +368,7 @@ TEST(Sweep, ACheckpointedCaseKeepsItsCaseFileAndThreads) {
   const std::string before = granlift::test_support::slurp(c0 / "case.toml");
   st::run_sweep(s, o, progress);
   EXPECT_EQ(granlift::test_support::slurp(c0 / "case.toml"), before);
-  const auto calls = lines(dir / "out" / "calls.txt");
+  const auto calls = read_lines(dir / "out" / "calls.txt");
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_EQ(calls[0], s.cases[0].name + " resume 5");
   EXPECT_EQ(calls[1], s.cases[1].name + " fresh 3");
@@ -434,11 +396,11 @@ TEST(Sweep, ACaseRunningElsewhereIsLeftAloneAndReported) {
   EXPECT_EQ(rep.started, 1);
   EXPECT_EQ(rep.succeeded, 1);
   EXPECT_FALSE(fs::exists(c0 / "failed.txt"));  // it is not failed: it runs elsewhere
-  const auto calls = lines(dir / "out" / "calls.txt");
+  const auto calls = read_lines(dir / "out" / "calls.txt");
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_EQ(calls[0].rfind(s.cases[1].name + " fresh", 0), 0u);
   // Released: the next sweep runs it.
   const auto again = st::run_sweep(s, options(dir / "out", runner, 1), progress);
   EXPECT_TRUE(again.failed.empty());
-  EXPECT_EQ(lines(dir / "out" / "calls.txt").size(), 2u);
+  EXPECT_EQ(read_lines(dir / "out" / "calls.txt").size(), 2u);
 }
