@@ -27,23 +27,7 @@ ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 -L '^cli
 # A tiny run end to end, then resumed from its checkpoint.
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-cat > "$out/tiny.toml" <<'TOML'
-[intruder]
-size_ratio = 1
-[domain]
-length = 4
-width = 4
-height = 7
-[controller]
-exclusion_radius = 1
-[run]
-pressure_time = 0.02
-settle_time = 0.02
-measure_time = 0.05
-threads = 2
-[output]
-checkpoint_interval = 0.01
-TOML
-build-asan/granlift run "$out/tiny.toml" --quiet --out "$out/run"
-build-asan/granlift run "$out/tiny.toml" --quiet --resume --out "$out/run"
+tiny=tests/data/tiny-fault-case.toml  # the fault corpus's tiny cell, here on 2 threads
+build-asan/granlift run "$tiny" --set run.threads=2 --quiet --out "$out/run"
+build-asan/granlift run "$tiny" --set run.threads=2 --quiet --resume --out "$out/run"
 echo "sanitizer job: no findings"

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_support.hpp"
+#include "../common/tiny_case.hpp"
 
 namespace fs = std::filesystem;
 using namespace granlift;
@@ -28,23 +29,8 @@ using test_support::slurp;
 
 namespace {
 
-// The fault corpus's tiny cell: about 150 particles, 0.09 s.
-const char* kTiny = R"([intruder]
-size_ratio = 1
-[domain]
-length = 4
-width = 4
-height = 7
-[controller]
-exclusion_radius = 1
-[run]
-pressure_time = 0.02
-settle_time = 0.02
-measure_time = 0.05
-threads = 1
-[output]
-checkpoint_interval = 0.01
-)";
+// The fault corpus's tiny cell (tests/data/tiny-fault-case.toml).
+const std::string kTiny = test_support::test_data("tiny-fault-case.toml");
 
 struct Dir {
   explicit Dir(const std::string& name) : path(test_support::scratch("fault-" + name)) {
