@@ -41,16 +41,12 @@ inline bool in_contact(const PairState& s) {
   return rsq < radsum * radsum;
 }
 
-// Returns false (and zeroes the history) when the spheres do not touch.
-// `shear` is the tangential displacement xi of this pair, seen from i.
-inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double dt,
-                          double* shear, PairForce& out) {
+// The law for spheres that touch (in_contact(s)). `shear` is the
+// tangential displacement xi of this pair, seen from i.
+inline void hertz_mindlin_touching(const PairState& s, const PairCoefficients& c, double dt,
+                                   double* shear, PairForce& out) {
   const double rsq = s.dx * s.dx + s.dy * s.dy + s.dz * s.dz;
   const double radsum = s.ri + s.rj;
-  if (!in_contact(s)) {
-    shear[0] = shear[1] = shear[2] = 0.0;  // history ends when the contact opens
-    return false;
-  }
   const double r = std::sqrt(rsq);
   // 1/r, R* = r_i r_j / (r_i + r_j) and m* = 1/(1/m_i + 1/m_j) from one
   // division: the divisions and square roots are what the vectorised law
@@ -129,6 +125,17 @@ inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double 
   out.tjx = -crj * t1; out.tjy = -crj * t2; out.tjz = -crj * t3;
   out.fn = Fn;
   out.overlap = deltan;
+}
+
+// Returns false (and zeroes the history) when the spheres do not touch.
+// `shear` is the tangential displacement xi of this pair, seen from i.
+inline bool hertz_mindlin(const PairState& s, const PairCoefficients& c, double dt,
+                          double* shear, PairForce& out) {
+  if (!in_contact(s)) {
+    shear[0] = shear[1] = shear[2] = 0.0;  // history ends when the contact opens
+    return false;
+  }
+  hertz_mindlin_touching(s, c, dt, shear, out);
   return true;
 }
 

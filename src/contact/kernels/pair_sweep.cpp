@@ -19,10 +19,14 @@ namespace granlift::contact::GRANLIFT_KERNEL_NS {
 
 namespace {
 
-// Bulk pairs are computed in chunks: first the contact law for every pair of
-// the chunk into per-pair arrays (no cross-iteration dependences, so the
-// compiler vectorises the law), then a scalar pass that adds them to the
-// particles. The sums are taken in the same order as a plain pair loop.
+// Bulk pairs are computed in chunks. A chunk's pairs are first tested for
+// contact; the touching ones (about three in four of a developed bed's
+// list) are packed, one array per field, their law evaluated into per-pair
+// arrays (no cross-iteration dependences, so the compiler vectorises it) and
+// their forces added to the particles in pair order. A pair that does not
+// touch has zero force (adding +0.0 leaves a sum unchanged: no sum is ever
+// -0.0, they start at +0.0) and its history is zeroed: the same bits as
+// the law on every pair, without its work for the quarter that is idle.
 constexpr std::uint32_t kChunk = 128;
 
 struct ChunkForces {
@@ -31,14 +35,26 @@ struct ChunkForces {
   alignas(64) double tjx[kChunk], tjy[kChunk], tjz[kChunk];
 };
 
-// The law's inputs for a chunk's pairs, one array per field, so that the
-// vectorised law reads them with plain vector loads instead of gathering
-// them by index (element loads, inserts and index bookkeeping).
+// The law's inputs for the chunk's touching pairs, one array per field, so
+// that the vectorised law reads them with plain vector loads instead of
+// gathering them by index (element loads, inserts and index bookkeeping);
+// the history too (the list keeps it interleaved, xi_x xi_y xi_z per pair).
 struct ChunkState {
   alignas(64) double dx[kChunk], dy[kChunk], dz[kChunk], ri[kChunk], rj[kChunk];
   alignas(64) double vx[kChunk], vy[kChunk], vz[kChunk];
   alignas(64) double wix[kChunk], wiy[kChunk], wiz[kChunk], wjx[kChunk], wjy[kChunk], wjz[kChunk];
   alignas(64) double ims[kChunk];
+  alignas(64) double hx[kChunk], hy[kChunk], hz[kChunk];
+  // Touching pair t is pair sel[t] of the chunk, between own[t] and par[t]
+  // (64 bits wide like the doubles: the vectorised pack then takes four
+  // pairs per iteration, and their eight indices stay in registers).
+  alignas(64) std::uint32_t sel[kChunk];
+  alignas(64) std::uint64_t own[kChunk], par[kChunk];
+  // All ones if pair q touches, else zero: 64 bits wide like the law's
+  // doubles, so that the contact test vectorises at their width (a narrower
+  // flag widens the loop to many pairs per iteration, whose indices spill).
+  alignas(64) std::int64_t touch[kChunk];
+  std::uint32_t n = 0;  // touching pairs
   void set(std::uint32_t q, const PairState& s) {
     dx[q] = s.dx; dy[q] = s.dy; dz[q] = s.dz; ri[q] = s.ri; rj[q] = s.rj;
     vx[q] = s.vx; vy[q] = s.vy; vz[q] = s.vz;
@@ -55,57 +71,63 @@ struct ChunkState {
 // Pair by pair, the owner's state read again for each (L1 hits): a loop
 // over each owner's run of pairs mispredicts its exit once per owner, which
 // serialises the partners' cache misses in large systems. With AVX-512
-// scalar: vectorised, this loop is the element-load gather again, slower at
-// 8 lanes (noinline: inlined into the flattened sweep it would lose its own
-// optimisation setting). At 4 lanes (AVX2) the vectorised loop measured
-// faster (docs/performance.md), so there GCC vectorises it.
+// scalar: vectorised, these loops are the element-load gather again,
+// slower at 8 lanes (noinline: inlined into the flattened sweep they would
+// lose their own optimisation setting). At 4 lanes (AVX2) the vectorised
+// loops measured faster (docs/performance.md), so there GCC vectorises them.
 #if defined(__AVX512F__) || !defined(__AVX2__)
 #define GRANLIFT_PACK_ATTRIBUTES __attribute__((noinline, optimize("no-tree-vectorize")))
 #else
 #define GRANLIFT_PACK_ATTRIBUTES
 #endif
-GRANLIFT_PACK_ATTRIBUTES void pack_chunk(
+// The contact test of every pair of the chunk (in_contact's arithmetic),
+// then the touching pairs' indices and history, in pair order (every pair's
+// written, the count advanced by the touching ones: no branch), and the
+// chunk's history zeroed (the sweep writes the touching pairs' back).
+GRANLIFT_PACK_ATTRIBUTES void select_chunk(
     const Particles& p, const MinimumImage& image, const std::uint32_t* own,
-    const std::uint32_t* par, std::uint32_t m, ChunkState& cs) {
+    const std::uint32_t* par, double* __restrict h, std::uint32_t m, ChunkState& cs) {
   PairState s;
   for (std::uint32_t q = 0; q < m; ++q) {
-    fill_pair_state(p, image, own[q], par[q], s);
-    cs.set(q, s);
+    fill_pair_geometry(p, image, own[q], par[q], s);
+    cs.touch[q] = in_contact(s) ? -1 : 0;
+  }
+  std::uint32_t n = 0;
+  for (std::uint32_t q = 0; q < m; ++q) {
+    cs.sel[n] = q; cs.own[n] = own[q]; cs.par[n] = par[q];
+    cs.hx[n] = h[3 * q]; cs.hy[n] = h[3 * q + 1]; cs.hz[n] = h[3 * q + 2];
+    n += static_cast<std::uint32_t>(cs.touch[q] & 1);
+  }
+  cs.n = n;
+  std::fill(h, h + 3 * static_cast<std::size_t>(m), 0.0);
+}
+// The touching pairs' state.
+GRANLIFT_PACK_ATTRIBUTES void pack_chunk(const Particles& p, const MinimumImage& image,
+                                         ChunkState& cs) {
+  PairState s;
+  const std::uint32_t n = cs.n;
+  for (std::uint32_t t = 0; t < n; ++t) {
+    fill_pair_state(p, image, cs.own[t], cs.par[t], s);
+    cs.set(t, s);
   }
 }
 
-// The law for a packed chunk. All pairs share one coefficient set (one
-// material: the usual case).
-void chunk_uniform(neighbor::VerletList& list, const PairCoefficients& c, double dt,
-                   std::uint32_t k0, std::uint32_t m, const ChunkState& cs, ChunkForces& out) {
-  double* h = list.history.data() + 3 * static_cast<std::size_t>(k0);
-  const PairCoefficients cc = c;  // a local copy: loop-invariant for the vectoriser
+// The law for the packed touching pairs, with the coefficients `coef(t)`
+// gives: one set for all (one material: the usual case, loop-invariant for
+// the vectoriser) or looked up per pair.
+template <class Coefficients>
+inline void chunk_law(const Coefficients& coef, double dt, ChunkState& cs, ChunkForces& out) {
+  const std::uint32_t n = cs.n;
 #pragma GCC ivdep
-  for (std::uint32_t q = 0; q < m; ++q) {
-    const PairState s = cs.get(q);
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const PairState s = cs.get(t);
     PairForce f;
-    // The history through a local: the stores back are then unconditional.
-    double xi[3] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
-    hertz_mindlin(s, cc, dt, xi, f);  // f stays zero when not touching
-    h[3 * q] = xi[0]; h[3 * q + 1] = xi[1]; h[3 * q + 2] = xi[2];
-    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
-    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
-    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
-  }
-}
-
-// Several materials: the coefficients are looked up per pair.
-void chunk_general(const Particles& p, neighbor::VerletList& list, const MaterialTable& materials,
-                   double dt, std::uint32_t k0, std::uint32_t m, const ChunkState& cs,
-                   ChunkForces& out) {
-  for (std::uint32_t q = 0; q < m; ++q) {
-    const std::uint32_t k = k0 + q, i = list.owner[k], j = list.partner[k];
-    PairForce f;
-    hertz_mindlin(cs.get(q), materials.pair(p.material[i], p.material[j]), dt,
-                  &list.history[3 * k], f);
-    out.fx[q] = f.fx; out.fy[q] = f.fy; out.fz[q] = f.fz;
-    out.tix[q] = f.tix; out.tiy[q] = f.tiy; out.tiz[q] = f.tiz;
-    out.tjx[q] = f.tjx; out.tjy[q] = f.tjy; out.tjz[q] = f.tjz;
+    double xi[3] = {cs.hx[t], cs.hy[t], cs.hz[t]};
+    hertz_mindlin_touching(s, coef(t), dt, xi, f);
+    cs.hx[t] = xi[0]; cs.hy[t] = xi[1]; cs.hz[t] = xi[2];
+    out.fx[t] = f.fx; out.fy[t] = f.fy; out.fz[t] = f.fz;
+    out.tix[t] = f.tix; out.tiy[t] = f.tiy; out.tiz[t] = f.tiz;
+    out.tjx[t] = f.tjx; out.tjy[t] = f.tjy; out.tjz[t] = f.tjz;
   }
 }
 
@@ -154,7 +176,7 @@ struct FrontPrefetch {
 template <std::size_t Stride>
 struct Sink {
   double* a[6];
-  double& at(int c, std::uint32_t i) const { return a[c][static_cast<std::size_t>(i) * Stride]; }
+  double& at(int c, std::size_t i) const { return a[c][i * Stride]; }
 };
 
 // Pair forces of bulk pairs [k0, k1), added to `sink`, except that partners
@@ -197,27 +219,37 @@ void bulk_pairs(const BulkSweep& a, const Sink<1>& sink, const Sink<6>& far) {
     const std::uint32_t m = std::min(kChunk, k1 - c0);
     prefetch_pairs(list, c0 + kPrefetchChunks * kChunk, k1);
     front.advance(p, list.reach[list.owner[c0 + m - 1]], n);
-    pack_chunk(p, image, list.owner.data() + c0, list.partner.data() + c0, m, state);
-    if (uniform) chunk_uniform(list, materials.pair(0, 0), dt, c0, m, state, chunk);
-    else chunk_general(p, list, materials, dt, c0, m, state, chunk);
     const std::uint32_t* own = list.owner.data() + c0;
     const std::uint32_t* par = list.partner.data() + c0;
-    // Both particles' sums are read, added to and stored back pair by pair:
-    // holding the owner's sums in registers over its run of pairs (2-3
-    // pairs long) costs a mispredicted loop exit per owner, more than the
-    // stores it saves.
-    for (std::uint32_t q = 0; q < m; ++q) {
-      const std::uint32_t i = own[q], j = par[q];
-      const double fx = chunk.fx[q], fy = chunk.fy[q], fz = chunk.fz[q];
-      const double tix = chunk.tix[q], tiy = chunk.tiy[q], tiz = chunk.tiz[q];
-      const double tjx = chunk.tjx[q], tjy = chunk.tjy[q], tjz = chunk.tjz[q];
+    double* h = list.history.data() + 3 * static_cast<std::size_t>(c0);
+    select_chunk(p, image, own, par, h, m, state);
+    pack_chunk(p, image, state);
+    if (uniform) {
+      const PairCoefficients cc = materials.pair(0, 0);  // a local copy: loop-invariant
+      chunk_law([&cc](std::uint32_t) -> const PairCoefficients& { return cc; }, dt, state, chunk);
+    } else {
+      chunk_law([&](std::uint32_t t) -> const PairCoefficients& {
+        return materials.pair(p.material[state.own[t]], p.material[state.par[t]]);
+      }, dt, state, chunk);
+    }
+    // The touching pairs' new history goes back, and both particles' sums
+    // are read, added to and stored back, pair by pair: holding the owner's
+    // sums in registers over its run of pairs (2-3 pairs long) costs a
+    // mispredicted loop exit per owner, more than the stores it saves.
+    for (std::uint32_t t = 0; t < state.n; ++t) {
+      double* x = h + 3 * static_cast<std::size_t>(state.sel[t]);
+      x[0] = state.hx[t]; x[1] = state.hy[t]; x[2] = state.hz[t];
+      const std::size_t i = state.own[t], j = state.par[t];
+      const double fx = chunk.fx[t], fy = chunk.fy[t], fz = chunk.fz[t];
+      const double tix = chunk.tix[t], tiy = chunk.tiy[t], tiz = chunk.tiz[t];
+      const double tjx = chunk.tjx[t], tjy = chunk.tjy[t], tjz = chunk.tjz[t];
       sink.at(0, i) += fx; sink.at(1, i) += fy; sink.at(2, i) += fz;
       sink.at(3, i) += tix; sink.at(4, i) += tiy; sink.at(5, i) += tiz;
       if (!kFar || j < hi) {
         sink.at(0, j) -= fx; sink.at(1, j) -= fy; sink.at(2, j) -= fz;
         sink.at(3, j) += tjx; sink.at(4, j) += tjy; sink.at(5, j) += tjz;
       } else {
-        const std::uint32_t jj = j - hi;
+        const std::size_t jj = j - hi;
         far.at(0, jj) -= fx; far.at(1, jj) -= fy; far.at(2, jj) -= fz;
         far.at(3, jj) += tjx; far.at(4, jj) += tjy; far.at(5, jj) += tjz;
       }
