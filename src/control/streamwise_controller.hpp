@@ -4,6 +4,7 @@
 // is farther than r_excl from the intruder centre (minimum image). The paper
 // prints gamma0 z_p - u_p; with u0 != 0 the target must include u0,
 // otherwise the bed would be driven towards u0 = 0.
+#include <cmath>
 #include <cstdint>
 
 #include "core/box.hpp"
@@ -30,23 +31,31 @@ struct StreamwiseController {
   }
 
  private:
-  // Raw restrict pointers and a select instead of branches: the loop vectorises.
-  void drive(std::uint32_t lo, std::uint32_t hi, const Box& box,
+  // Raw restrict pointers and selects instead of branches: the loop
+  // vectorises. Both tests are evaluated (`&`, not `&&`) and the minimum
+  // image is MinimumImage's, whose non-periodic axis leaves d as it is
+  // without a branch. no-trapping-math (no trap is enabled, so no result
+  // changes) lets GCC inline nearbyint as a vector rounding: under the
+  // default -ftrapping-math it is a call, and the loop stays scalar.
+  __attribute__((optimize("no-trapping-math"))) void drive(std::uint32_t lo, std::uint32_t hi, const Box& box,
              const std::uint8_t* __restrict kind, const double* __restrict x,
              const double* __restrict y, const double* __restrict z,
              const double* __restrict vx, double* __restrict fx) const {
     const double r2 = exclusion_radius * exclusion_radius;
-    const double Lx = box.length(0), Ly = box.length(1);
-    const bool px = box.periodic[0], py = box.periodic[1];
+    const MinimumImage image(box);
+    const double Lx = image.L[0], ix = image.inv[0], Ly = image.L[1], iy = image.inv[1];
     const double cx = centre.x, cy = centre.y, cz = centre.z;
     const double k = gain, g = shear_rate, u0 = offset_velocity;
 #pragma omp simd
     for (std::uint32_t i = lo; i < hi; ++i) {
-      const double dx = Box::minimum_image(x[i] - cx, Lx, px);
-      const double dy = Box::minimum_image(y[i] - cy, Ly, py);
+      // MinimumImage's arithmetic, written out: no call to inline here
+      // (GCC does not inline across the differing optimize setting).
+      const double ux = x[i] - cx, uy = y[i] - cy;
+      const double dx = ux - Lx * std::nearbyint(ux * ix);
+      const double dy = uy - Ly * std::nearbyint(uy * iy);
       const double dz = z[i] - cz;
-      const bool driven =
-          kind[i] == static_cast<std::uint8_t>(Kind::Bed) && dx * dx + dy * dy + dz * dz > r2;
+      const bool driven = (kind[i] == static_cast<std::uint8_t>(Kind::Bed)) &
+                          (dx * dx + dy * dy + dz * dz > r2);
       const double f = fx[i] + k * (g * z[i] + u0 - vx[i]);
       fx[i] = driven ? f : fx[i];
     }
