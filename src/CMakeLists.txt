@@ -24,8 +24,8 @@ granlift_part(core)
 granlift_part(stats)
 granlift_part(theory)
 granlift_part(contact DEPS granlift_core granlift_neighbor)
-# The bulk pair sweep (src/contact/kernels/pair_sweep.cpp), once per
-# instruction set: "generic" with the build's flags, and in a portable x86-64
+# The bulk pair sweep and the fused finish (src/contact/kernels/pair_sweep.cpp),
+# once per instruction set: "generic" with the build's flags, and in a portable x86-64
 # build also "avx2" (x86-64-v3) and "avx512" (x86-64-v4); the program takes
 # the widest the CPU runs (contact/pair_sweep.hpp). -fno-trapping-math lets
 # GCC evaluate both sides of the law's branches and select (no trap is
@@ -41,7 +41,9 @@ include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts"
                         GRANLIFT_CXX_NO_GATHER)
 option(GRANLIFT_NO_GATHER "Build the contact kernel without gather instructions" ON)
-set(kernel_flags -fno-trapping-math)
+# -fopenmp-simd: the kernels' copy of the fused finish (integrate/advance.hpp)
+# is an `omp simd` loop; the kernels use no OpenMP runtime.
+set(kernel_flags -fno-trapping-math -fopenmp-simd)
 if(NOT GRANLIFT_NATIVE)
   list(APPEND kernel_flags -ffp-contract=off)
 endif()

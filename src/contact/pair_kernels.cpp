@@ -9,12 +9,21 @@
 
 namespace granlift::contact {
 
-namespace generic { void sweep(const BulkSweep& block); }
+namespace generic {
+void sweep(const BulkSweep& block);
+void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi);
+}  // namespace generic
 #ifdef GRANLIFT_KERNEL_AVX2
-namespace avx2 { void sweep(const BulkSweep& block); }
+namespace avx2 {
+void sweep(const BulkSweep& block);
+void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi);
+}  // namespace avx2
 #endif
 #ifdef GRANLIFT_KERNEL_AVX512
-namespace avx512 { void sweep(const BulkSweep& block); }
+namespace avx512 {
+void sweep(const BulkSweep& block);
+void finish_free(Particles& p, double dt, std::size_t lo, std::size_t hi);
+}  // namespace avx512
 #endif
 
 namespace {
@@ -41,12 +50,12 @@ std::string names(const std::vector<PairKernel>& ks) {
 
 const std::vector<PairKernel>& compiled_kernels() {
   static const std::vector<PairKernel> kernels = {
-      {"generic", GRANLIFT_KERNEL_GENERIC_ISA, &generic::sweep},
+      {"generic", GRANLIFT_KERNEL_GENERIC_ISA, &generic::sweep, &generic::finish_free},
 #ifdef GRANLIFT_KERNEL_AVX2
-      {"avx2", "x86-64-v3", &avx2::sweep},
+      {"avx2", "x86-64-v3", &avx2::sweep, &avx2::finish_free},
 #endif
 #ifdef GRANLIFT_KERNEL_AVX512
-      {"avx512", "x86-64-v4", &avx512::sweep},
+      {"avx512", "x86-64-v4", &avx512::sweep, &avx512::finish_free},
 #endif
   };
   return kernels;

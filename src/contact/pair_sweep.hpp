@@ -7,6 +7,7 @@
 // it is made (or the one GRANLIFT_KERNEL names), so one portable binary
 // runs the law at the vector width of the machine. Each kernel is held to
 // the reference (contact/reference_forces.hpp) to round-off.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -47,6 +48,10 @@ struct PairKernel {
   const char* name;                     // "generic", "avx2", "avx512"
   const char* instruction_set;          // what it is compiled for, e.g. "x86-64-v3"
   void (*sweep)(const BulkSweep& block);
+  // integrate::finish_free (integrate/velocity_verlet.hpp) built for this
+  // instruction set: the fused kicks and drift the sweep's `finish` hands
+  // each completed range to (the same bits as the baseline build's).
+  void (*finish_free)(Particles& p, double dt, std::size_t lo, std::size_t hi);
 };
 
 // The kernels this binary holds, narrowest first.

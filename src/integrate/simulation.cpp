@@ -76,7 +76,8 @@ void Simulation::step(bool sync) {
   // particles; the prescribed ones wait for post_force).
   const contact::RangeFn finish = [this, sync](std::uint32_t lo, std::uint32_t hi) {
     if (local_force) local_force(*this, lo, hi);
-    if (!sync) finish_free(particles, dt, lo, hi);
+    // finish_free, as the contact kernel builds it for its instruction set
+    if (!sync) contact_forces.kernel().finish_free(particles, dt, lo, hi);
   };
   // A fused step ends inside the sweep's parallel region: post_force on one
   // thread, then each thread finishes the prescribed bodies of its own

@@ -1,7 +1,8 @@
-// The bulk pair sweep (contact/pair_sweep.hpp), compiled once per
-// instruction set: GRANLIFT_KERNEL_NS names this build of it (generic,
+// The bulk pair sweep and the fused finish of free particles
+// (contact/pair_sweep.hpp), compiled once per instruction set: GRANLIFT_KERNEL_NS names this build of it (generic,
 // avx2, avx512) and the build system gives each its -march. Everything
-// here is internal to this file or inlined into `sweep` (flatten), so no
+// here is internal to this file or inlined into `sweep` and `finish_free`
+// (flatten; integrate/advance.hpp has internal linkage), so no
 // function built for a wider instruction set is shared with the rest of
 // the program (tests/contact/kernel_symbols.cmake checks the objects).
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include "contact/hertz_mindlin.hpp"
 #include "contact/pair_state.hpp"
 #include "contact/pair_sweep.hpp"
+#include "integrate/advance.hpp"
 
 #ifndef GRANLIFT_KERNEL_NS
 #error "GRANLIFT_KERNEL_NS (generic, avx2 or avx512) is set by src/CMakeLists.txt"
@@ -269,6 +271,11 @@ __attribute__((flatten)) void sweep(const BulkSweep& a) {
   } else {
     bulk_pairs<false>(a, own, Sink<6>{});
   }
+}
+
+__attribute__((flatten)) void finish_free(Particles& p, double dt, std::size_t lo,
+                                          std::size_t hi) {
+  integrate::finish_free_range(p, dt, lo, hi);
 }
 
 }  // namespace granlift::contact::GRANLIFT_KERNEL_NS
