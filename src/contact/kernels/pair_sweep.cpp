@@ -52,9 +52,10 @@ struct ChunkState {
   // pairs per iteration, and their eight indices stay in registers).
   alignas(64) std::uint32_t sel[kChunk];
   alignas(64) std::uint64_t own[kChunk], par[kChunk];
-  // All ones if pair q touches, else zero: 64 bits wide like the law's
-  // doubles, so that the contact test vectorises at their width (a narrower
-  // flag widens the loop to many pairs per iteration, whose indices spill).
+  // All ones if pair q touches, else zero (the test of the generic and
+  // AVX2 kernels): 64 bits wide like the law's doubles, so that the contact
+  // test vectorises at their width (a narrower flag widens the loop to many
+  // pairs per iteration, whose indices spill).
   alignas(64) std::int64_t touch[kChunk];
   std::uint32_t n = 0;  // touching pairs
   void set(std::uint32_t q, const PairState& s) {
@@ -82,6 +83,44 @@ struct ChunkState {
 #else
 #define GRANLIFT_PACK_ATTRIBUTES
 #endif
+#if defined(__AVX512F__)
+// The contact test of every pair of the chunk (in_contact's arithmetic) and,
+// in the same scalar pass, the touching pairs' geometry (relative position,
+// radii), indices and history, in pair order (every pair's written, the
+// count advanced by the touching ones: no branch); then the chunk's history
+// zeroed (the sweep writes the touching pairs' back). The pack then reads
+// only the motion: with the test's geometry computed again from the
+// partners' positions and radii in the pack, this kernel measured slower at
+// R = 3 than the all-pairs sweep it replaced (docs/performance.md, run E).
+GRANLIFT_PACK_ATTRIBUTES void select_chunk(
+    const Particles& p, const MinimumImage& image, const std::uint32_t* own,
+    const std::uint32_t* par, double* __restrict h, std::uint32_t m, ChunkState& cs) {
+  PairState s;
+  std::uint32_t n = 0;
+  for (std::uint32_t q = 0; q < m; ++q) {
+    fill_pair_geometry(p, image, own[q], par[q], s);
+    cs.dx[n] = s.dx; cs.dy[n] = s.dy; cs.dz[n] = s.dz; cs.ri[n] = s.ri; cs.rj[n] = s.rj;
+    cs.sel[n] = q; cs.own[n] = own[q]; cs.par[n] = par[q];
+    cs.hx[n] = h[3 * q]; cs.hy[n] = h[3 * q + 1]; cs.hz[n] = h[3 * q + 2];
+    n += static_cast<std::uint32_t>(in_contact(s));
+  }
+  cs.n = n;
+  std::fill(h, h + 3 * static_cast<std::size_t>(m), 0.0);
+}
+// The touching pairs' motion (their geometry is packed by the test).
+GRANLIFT_PACK_ATTRIBUTES void pack_chunk(const Particles& p, const MinimumImage&,
+                                         ChunkState& cs) {
+  PairState s;
+  const std::uint32_t n = cs.n;
+  for (std::uint32_t t = 0; t < n; ++t) {
+    fill_pair_motion(p, cs.own[t], cs.par[t], s);
+    cs.vx[t] = s.vx; cs.vy[t] = s.vy; cs.vz[t] = s.vz;
+    cs.wix[t] = s.wix; cs.wiy[t] = s.wiy; cs.wiz[t] = s.wiz;
+    cs.wjx[t] = s.wjx; cs.wjy[t] = s.wjy; cs.wjz[t] = s.wjz;
+    cs.ims[t] = s.inv_mass_sum;
+  }
+}
+#else
 // The contact test of every pair of the chunk (in_contact's arithmetic),
 // then the touching pairs' indices and history, in pair order (every pair's
 // written, the count advanced by the touching ones: no branch), and the
@@ -113,6 +152,7 @@ GRANLIFT_PACK_ATTRIBUTES void pack_chunk(const Particles& p, const MinimumImage&
     cs.set(t, s);
   }
 }
+#endif
 
 // The law for the packed touching pairs, with the coefficients `coef(t)`
 // gives: one set for all (one material: the usual case, loop-invariant for
