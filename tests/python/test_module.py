@@ -67,9 +67,11 @@ def test_run_then_load_run(tmp_path, tiny_case_file):
 
 
 def test_ctrl_c_leaves_a_resumable_checkpoint(tmp_path, tiny_case_file):
-    # Long enough to outlast the first progress line (2 s of wall time on an
-    # idle machine); the interrupt comes at that line.
-    case = granlift.Case.load(tiny_case_file).set("run.measure_time", 2.0)
+    # Long enough to outlast the first progress line (2 s of wall time): the
+    # run takes several seconds (6 s of measure phase; 2 s of it ran in under
+    # 2 s of wall time with the current kernels). The interrupt comes at
+    # that line.
+    case = granlift.Case.load(tiny_case_file).set("run.measure_time", 6.0)
     out = str(tmp_path / "int")
     seen = []
 
