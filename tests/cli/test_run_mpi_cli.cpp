@@ -18,20 +18,14 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_support.hpp"
+#include "../common/tiny_case.hpp"
 
 namespace fs = std::filesystem;
 using namespace granlift;
 
 namespace {
 
-std::string tiny_case(double pressure, double settle, double measure, int seed = 1) {
-  return "[intruder]\nsize_ratio = 1\n[flow]\nslip_velocity_scaled = 1.0\n"
-         "[domain]\nlength = 4\nwidth = 4\nheight = 16\n[controller]\nexclusion_radius = 1\n"
-         "[run]\npressure_time = " + std::to_string(pressure) + "\nsettle_time = " +
-         std::to_string(settle) + "\nmeasure_time = " + std::to_string(measure) +
-         "\nthreads = 1\nseed = " + std::to_string(seed) +
-         "\n[output]\ncheckpoint_interval = 0.02\n";
-}
+using test_support::tiny_case_toml;
 
 // mpirun as root on a machine with fewer cores than ranks, shared with
 // other jobs (waiting ranks yield their core).
@@ -57,7 +51,7 @@ nlohmann::json summary(const fs::path& dir) {
 // process writes.
 TEST(RunMpi, TwoRanksGiveTheSingleProcessSummaryToRoundOff) {
   const auto d = test_support::scratch("run-mpi");
-  std::ofstream(d / "case.toml") << tiny_case(0.1, 0.02, 0.002);
+  std::ofstream(d / "case.toml") << tiny_case_toml(0.1, 0.02, 0.002);
   const std::string c = (d / "case.toml").string();
   ASSERT_EQ(test_support::run_granlift("run " + c + " --quiet --out " + (d / "one").string()), 0);
   fs::copy(d / "one", d / "two", fs::copy_options::recursive);
@@ -101,7 +95,7 @@ TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
   std::vector<std::vector<double>> one(q.size()), two(q.size());
   for (int seed = 1; seed <= 4; ++seed) {
     const auto c = (d / ("case" + std::to_string(seed) + ".toml")).string();
-    std::ofstream(c) << tiny_case(0.1, 0.02, 0.2, seed);
+    std::ofstream(c) << tiny_case_toml(0.1, 0.02, 0.2, seed);
     const auto o1 = d / ("one" + std::to_string(seed)), o2 = d / ("two" + std::to_string(seed));
     ASSERT_EQ(test_support::run_granlift("run " + c + " --quiet --out " + o1.string()), 0);
     const auto r = test_support::capture(mpirun(2) + " run " + c + " --quiet --out " + o2.string());
@@ -130,7 +124,7 @@ TEST(RunMpi, TwoRanksGiveTheSingleProcessResultsWithinErrors) {
 
 TEST(RunMpi, KilledRunResumesBitwiseWithTheSameRanksAndContinuesWithOthers) {
   const auto d = test_support::scratch("run-mpi-resume");
-  std::ofstream(d / "case.toml") << tiny_case(0.05, 0.02, 0.06);
+  std::ofstream(d / "case.toml") << tiny_case_toml(0.05, 0.02, 0.06);
   const std::string c = (d / "case.toml").string();
   ASSERT_EQ(std::system((mpirun(2) + " run " + c + " --quiet --out " + (d / "a").string() +
                          " >/dev/null 2>&1").c_str()), 0);
@@ -164,7 +158,7 @@ TEST(RunMpi, KilledRunResumesBitwiseWithTheSameRanksAndContinuesWithOthers) {
 
 TEST(RunMpi, BadRankGridIsRefusedWithTheOptionNamed) {
   const auto d = test_support::scratch("run-mpi-bad");
-  std::ofstream(d / "case.toml") << tiny_case(0.01, 0.01, 0.01);
+  std::ofstream(d / "case.toml") << tiny_case_toml(0.01, 0.01, 0.01);
   const auto r = test_support::capture(mpirun(2) + " run " + (d / "case.toml").string() +
                                        " --quiet --decomposition 1,3,1 --out " + (d / "o").string());
   EXPECT_NE(r.rc, 0);

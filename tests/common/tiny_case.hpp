@@ -13,13 +13,14 @@
 namespace granlift::test_support {
 
 inline std::string tiny_case_toml(double pressure_time = 0.15, double settle_time = 0.02,
-                                  double measure_time = 0.3) {
+                                  double measure_time = 0.3, int seed = 1) {
   return "[intruder]\nsize_ratio = 1\n[flow]\nslip_velocity_scaled = 1.0\n"
          "[domain]\nlength = 4\nwidth = 4\nheight = 16\n[controller]\nexclusion_radius = 1\n"
          "[run]\npressure_time = " + std::to_string(pressure_time) +
          "\nsettle_time = " + std::to_string(settle_time) +
          "\nmeasure_time = " + std::to_string(measure_time) +
-         "\nthreads = 1\n[output]\ncheckpoint_interval = 0.02\n";
+         "\nthreads = 1\nseed = " + std::to_string(seed) +
+         "\n[output]\ncheckpoint_interval = 0.02\n";
 }
 
 // The text of tests/data/NAME.
