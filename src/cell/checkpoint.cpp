@@ -4,7 +4,9 @@
 
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <fstream>
+#include <string_view>
 #include <type_traits>
 
 #include <fmt/format.h>
@@ -45,8 +47,12 @@ void for_each_sample_field(S& s, F&& f) {
   f("p_top", s.p_top); f("p_bottom", s.p_bottom);
   f("z_top", s.z_top); f("z_bottom", s.z_bottom);
   f("wall_shear", s.wall_shear); f("packing_fraction", s.packing_fraction);
+  f("fz_normal", s.fz_normal);
 }
-static_assert(sizeof(measure::Sample) == 14 * sizeof(double),
+// Sample fields that checkpoints of earlier builds lack: such a checkpoint
+// resumes with NaN for them in its samples.
+bool sample_field_is_optional(const char* name) { return std::string_view(name) == "fz_normal"; }
+static_assert(sizeof(measure::Sample) == 15 * sizeof(double),
               "measure::Sample changed: add its new field to for_each_sample_field");
 
 class Writer {
@@ -98,6 +104,13 @@ class Reader {
     return v;
   }
   bool at_end() const { return p_ == end_; }
+  // Whether the next record is called `name` (reads nothing).
+  bool next_is(const std::string& name) const {
+    std::uint16_t len = 0;
+    if (static_cast<std::size_t>(end_ - p_) < sizeof len + name.size()) return false;
+    std::memcpy(&len, p_, sizeof len);
+    return len == name.size() && std::memcmp(p_ + sizeof len, name.data(), len) == 0;
+  }
   [[noreturn]] void fail(const std::string& why) const {
     throw CheckpointError(fmt::format("checkpoint '{}' is damaged: {}", path_, why));
   }
@@ -261,7 +274,15 @@ CheckpointData read_checkpoint_file(const std::string& path) {
   bool first = true;
   for_each_sample_field(proto, [&](const char* name, const auto& field) {
     using T = std::remove_cvref_t<decltype(field)>;
-    const auto col = r.record<T>(std::string("sample.") + name);
+    const std::string record = std::string("sample.") + name;
+    if (!first && sample_field_is_optional(name) && !r.next_is(record)) {
+      const auto offset = reinterpret_cast<const char*>(&field) - reinterpret_cast<const char*>(&proto);
+      const T missing = std::numeric_limits<T>::quiet_NaN();
+      for (std::size_t k = 0; k < ns; ++k)
+        std::memcpy(reinterpret_cast<char*>(&d.samples[k]) + offset, &missing, sizeof(T));
+      return;
+    }
+    const auto col = r.record<T>(record);
     if (first) { ns = col.size(); d.samples.resize(ns); first = false; }
     if (col.size() != ns) r.fail(fmt::format("sample column '{}' has {} entries, not {}", name, col.size(), ns));
     const auto offset = reinterpret_cast<const char*>(&field) - reinterpret_cast<const char*>(&proto);

@@ -188,7 +188,10 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, const
     const std::uint64_t next = sim.step_count + 1;
     if (ckpt_every && next % ckpt_every == 0 && next < total) sim.rebuild_next_step = true;
     const auto t0 = std::chrono::steady_clock::now();
-    sim.record_intruder_contacts = cell.phase() >= 2;  // the step may end in phase 3
+    // Contacts for the surface maps (the step may end in phase 3) and for
+    // the sample's normal/frictional split of the lift.
+    sim.record_intruder_contacts =
+        cell.phase() >= 2 || (sample_every && next % sample_every == 0);
     // Steps that nobody observes are fused with the next (Simulation::step):
     // a step ends synchronised where it is sampled, snapshotted or
     // checkpointed, and at the end.

@@ -189,16 +189,23 @@ measure::Sample ShearCell::sample() const {
     if (dx * dx + dy * dy + dz * dz < rex * rex) continue;
     vol += 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i];
   }
+  // The lift's normal part, from the step's intruder contacts (each is
+  // recorded by one rank).
+  double fz_normal = 0;
+  for (const auto& k : sim_.intruder_contacts)
+    fz_normal += (k.fx * k.nx + k.fy * k.ny + k.fz * k.nz) * k.nz;
   if (dom) {
     // The intruder's spin and height from its owner (a ghost's velocities
     // have had a kick of its partial sums); the volume from everybody.
     const double own = dom->owns(intruder_) ? 1.0 : 0.0;
-    double v[3] = {vol, own * s.intruder_z, own * s.intruder_wy};
-    dom->sum(v, 3);
+    double v[4] = {vol, own * s.intruder_z, own * s.intruder_wy, fz_normal};
+    dom->sum(v, 4);
     vol = v[0];
     s.intruder_z = v[1];
     s.intruder_wy = v[2];
+    fz_normal = v[3];
   }
+  s.fz_normal = sim_.record_intruder_contacts ? fz_normal : NAN;
   const double region = A * 2.0 * zmax - 4.0 / 3.0 * kPi * rex * rex * rex;
   s.packing_fraction = region > 0 ? vol / region : 0.0;
   return s;

@@ -37,10 +37,14 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                  const measure::VelocityProfile& profile, const RunPerformance& perf) {
   const auto& c = cell.spec();
   const auto& sim = cell.sim();
-  std::vector<double> lift, drag, pw, phi, mu, wy, zi;
+  std::vector<double> lift, drag, pw, phi, mu, wy, zi, lift_n, lift_t;
+  bool split = true;  // every measure sample has the lift's normal part
   for (const auto& s : samples) {
     if (s.phase != 3) continue;
     lift.push_back(s.fz);
+    split = split && std::isfinite(s.fz_normal);
+    lift_n.push_back(s.fz_normal);
+    lift_t.push_back(s.fz - s.fz_normal);
     drag.push_back(s.fx);
     const double P = 0.5 * (s.p_top + s.p_bottom);
     pw.push_back(P);
@@ -76,6 +80,10 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
     j["measure"]["spring_lift"] = {{"mean", k * ez["mean"].get<double>()},
                                    {"sem", or_null(k * sem_of(ez))}};
   }
+  // The lift from normal contact forces and from friction (Sec. 3.6: the
+  // rotation shifts are frictional); null when the samples lack the split.
+  j["measure"]["lift_normal"] = split ? mean_estimate(lift_n) : json(nullptr);
+  j["measure"]["lift_tangential"] = split ? mean_estimate(lift_t) : json(nullptr);
 
   // The paper's scaled forces: F* = F / (P0 (d_i + d)^2 / 4), u*_s = u_s /
   // (gamma0 (d_i + d)) (Sec. 3.1.2), beside the same forces scaled by the
@@ -101,6 +109,11 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
       {"drag_by_wall_pressure", or_null(FD / wall_scale)},
       {"wall_pressure", Pw / c.flow.pressure},
       {"wall_pressure_sem", or_null(sPw / c.flow.pressure)}};
+  for (const char* part : {"lift_normal", "lift_tangential"}) {
+    const json& e = m[part];
+    j["scaled"][part] = e.is_null() ? json(nullptr) : json(e["mean"].get<double>() / sc.lift_scale);
+    j["scaled"][std::string(part) + "_sem"] = e.is_null() ? json(nullptr) : or_null(sem_of(e) / sc.lift_scale);
+  }
   // The fixed-volume pressure against P0 (paper, Methods: within 1 %):
   // within max(1 % P0, 2 SE) counts as reproduced, the SE counting both the
   // measure phase's and the gap selection's errors (cell/wall_pressure_check.hpp).
@@ -136,7 +149,7 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                     {"fit_range_abs_z", {z_in, z_out}}};
   }
   j["warnings"] = run_warnings(j, perf);  // cell/warnings.hpp
-  j["units"] = {{"lift", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
+  j["units"] = {{"lift", "N"}, {"lift_normal", "N"}, {"lift_tangential", "N"}, {"drag", "N"}, {"wall_pressure", "Pa"}, {"intruder_z", "m"},
                 {"angular_velocity", "rad/s"}, {"time", "s"}, {"scaled", "-"},
                 {"drag_law", "-"}, {"derived.viscosity", "Pa s"}, {"derived.lift_scale", "N"},
                 {"derived.slip_scale", "m/s"}, {"derived.controller_gain", "kg/s"},

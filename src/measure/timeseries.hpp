@@ -19,11 +19,18 @@ struct Sample {
   double z_top = 0, z_bottom = 0;  // wall planes, m
   double wall_shear = 0;    // mean wall shear stress, Pa
   double packing_fraction = 0;     // bulk, away from walls and intruder
+  // z-component of the normal parts (f.n)n of the intruder's contact forces,
+  // N; fz - fz_normal is the frictional (tangential) part of the lift. The
+  // paper attributes the rotation shifts of Fig. 15 to the tangential part
+  // (Sec. 3.6). NaN in samples of a run resumed from a checkpoint that
+  // predates it.
+  double fz_normal = 0;
 };
 
 // The columns of timeseries.csv with their units (io/csv_table.hpp). phase:
 // 1 = pressure-controlled, 2 = fixed-volume settling, 3 = fixed-volume
-// measuring; intruder_fz is the lift, intruder_fx the drag.
+// measuring; intruder_fz is the lift, intruder_fx the drag, intruder_fz_normal
+// the lift's part from normal contact forces (the rest is frictional).
 inline constexpr io::CsvColumn kTimeseriesColumns[] = {
     {"time", "s"},
     {"phase", "1"},
@@ -39,6 +46,7 @@ inline constexpr io::CsvColumn kTimeseriesColumns[] = {
     {"wall_z_bottom", "m"},
     {"wall_shear_stress", "Pa"},
     {"packing_fraction", "1"},
+    {"intruder_fz_normal", "N"},
 };
 
 // Writes all samples to `path` and its units sidecar, atomically (temporary
