@@ -54,6 +54,8 @@ case "${1:-}" in
     [ -f "$out/fluid/fluid.csv" ] || copy_fluid "$keep" "$out"
     ;;
   save)
+    # Summaries of earlier builds get the current wall-pressure check first.
+    "$exe" sweep "$study" --out "$out" --gather-only --refresh-checks
     echo "campaign: saved $(copy_finished "$out" "$keep") finished cases from $out into $keep"
     copy_fluid "$out" "$keep"
     ;;
@@ -72,7 +74,7 @@ case "${1:-}" in
     echo "campaign: sweep started (pid $!); progress in runs/campaign.log and $out/cases/*/log.txt"
     ;;
   report)
-    "$exe" sweep "$study" --out "$out" --gather-only
+    "$exe" sweep "$study" --out "$out" --gather-only --refresh-checks
     md="$(mktemp)"
     trap 'rm -f "$md"' EXIT
     "$exe" report "$out" --out "$out/report.html" --markdown "$md" --no-figures

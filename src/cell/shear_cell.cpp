@@ -189,11 +189,13 @@ measure::Sample ShearCell::sample() const {
     if (dx * dx + dy * dy + dz * dz < rex * rex) continue;
     vol += 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i];
   }
-  // The lift's normal part, from the step's intruder contacts (each is
-  // recorded by one rank).
+  // The lift's normal part, from the step's intruder contacts; under MPI
+  // the rank that owns the intruder has all of them (others hold copies of
+  // the pairs it shares with their particles).
   double fz_normal = 0;
-  for (const auto& k : sim_.intruder_contacts)
-    fz_normal += (k.fx * k.nx + k.fy * k.ny + k.fz * k.nz) * k.nz;
+  if (!dom || dom->owns(intruder_))
+    for (const auto& k : sim_.intruder_contacts)
+      fz_normal += (k.fx * k.nx + k.fy * k.ny + k.fz * k.nz) * k.nz;
   if (dom) {
     // The intruder's spin and height from its owner (a ghost's velocities
     // have had a kick of its partial sums); the volume from everybody.

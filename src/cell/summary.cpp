@@ -118,7 +118,8 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
   // within max(1 % P0, 2 SE) counts as reproduced, the SE counting both the
   // measure phase's and the gap selection's errors (cell/wall_pressure_check.hpp).
   j["measure"]["wall_pressure_check"] = to_json(check_wall_pressure(
-      Pw, sPw, c.flow.pressure, gap_selection_sem(samples, cell.wall_protocol())));
+      Pw, sPw, c.flow.pressure, gap_selection_sem(samples, cell.wall_protocol()),
+      cell.wall_protocol().phases().measure_time, gap_selection_time(cell.wall_protocol())));
   // Drag law (Sec. 3.2): C_D = 8|F_D|/(rho pi d_i^2 u_s^2), Re_i = rho d_i u_s / eta.
   const double rho = c.bed.density;
   const double CD = us != 0 ? theory::drag_coefficient(FD, rho, sc.d_i, us) : NAN;

@@ -12,7 +12,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cell/wall_pressure_check.hpp"
 #include "cli/commands.hpp"
+#include "io/atomic_file.hpp"
 #include "study/cost.hpp"
 #include "study/dry_run.hpp"
 #include "study/gather.hpp"
@@ -29,6 +35,7 @@ struct SweepArgs {
   int jobs = 1;
   bool dry_run = false;
   bool gather_only = false;
+  bool refresh_checks = false;
   double rate = study::kDefaultRate;
   std::string prepare;
   int ranks = 1;
@@ -58,6 +65,30 @@ study::Study only_groups(const study::Study& s, const std::vector<std::string>& 
     }
   }
   return out;
+}
+
+// --refresh-checks: DIR/cases/*/summary.json of earlier builds get the
+// current wall-pressure check (cell::refresh_wall_pressure_check).
+void refresh_checks(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path cases = fs::path(dir) / "cases";
+  if (!fs::is_directory(cases)) return;
+  int changed = 0;
+  for (const auto& e : fs::directory_iterator(cases)) {
+    const auto path = e.path() / "summary.json";
+    if (!fs::is_regular_file(path)) continue;
+    try {
+      std::ifstream f(path);
+      auto j = nlohmann::json::parse(f);
+      if (!cell::refresh_wall_pressure_check(j)) continue;
+      io::write_file_atomically(path.string(), j.dump(2) + "\n");
+      ++changed;
+    } catch (const nlohmann::json::exception& x) {
+      std::cerr << "granlift sweep: warning: " << path.string()
+                << ": wall-pressure check not refreshed (" << x.what() << ")\n";
+    }
+  }
+  std::cerr << fmt::format("[sweep] refreshed the wall-pressure check of {} summaries\n", changed);
 }
 
 void print_prepared(const study::Study& s, const SweepArgs& a, const study::PrepareReport& r) {
@@ -94,6 +125,11 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
                             "only (re)write DIR/results.csv and DIR/fits.csv from "
                             "DIR/cases/*/summary.json");
   dry->excludes(gat);
+  cmd->add_flag("--refresh-checks", a->refresh_checks,
+                "with --gather-only: first give every summary.json written by an earlier "
+                "build the current wall-pressure check (measure.wall_pressure_check; "
+                "docs/shear-cell.md), rewriting it in place")
+      ->needs(gat);
   auto* prep = cmd->add_option("--prepare", a->prepare,
                                "write every case and a Slurm array script (DIR/sweep.sbatch) "
                                "and a GNU parallel command list (DIR/commands.txt) into DIR; "
@@ -154,6 +190,7 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
         opt.rate = a->rate;
         failed = static_cast<int>(study::run_sweep(chosen, opt, std::cerr).failed.size());
       }
+      if (a->refresh_checks) refresh_checks(a->out);
       const auto g = study::gather(a->out, &s);
       for (const auto& p : g.problems) std::cerr << "granlift sweep: warning: " << p << "\n";
       std::cerr << fmt::format("[sweep] wrote {}/results.csv: {} rows, {} with results\n", a->out,

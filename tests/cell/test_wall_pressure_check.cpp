@@ -85,18 +85,64 @@ TEST(WallPressureCheck, UnknownWithoutSamplesInTheWindows) {
 }
 
 TEST(WallPressureCheck, ToleranceIsOnePercentOrTwoCombinedErrors) {
+  // The wander estimate off (no selection time): the windows' error counts.
+  const auto check = [](double mean, double sem, double windows) {
+    return cell::check_wall_pressure(mean, sem, 1000.0, windows, 4.0, 0.0);
+  };
   // Small errors: the 1 % floor.
-  auto c = cell::check_wall_pressure(1009.0, 2.0, 1000.0, 0.001);
+  auto c = check(1009.0, 2.0, 0.001);
   EXPECT_NEAR(c.tolerance, 0.01, 1e-12);
   EXPECT_TRUE(c.within);
-  EXPECT_FALSE(cell::check_wall_pressure(1011.0, 2.0, 1000.0, 0.001).within);
+  EXPECT_FALSE(check(1011.0, 2.0, 0.001).within);
   // Errors of 3 % and 4 % combine to 5 %: tolerance 10 %.
-  c = cell::check_wall_pressure(1090.0, 30.0, 1000.0, 0.04);
+  c = check(1090.0, 30.0, 0.04);
   EXPECT_NEAR(c.sem, 0.05, 1e-12);
   EXPECT_NEAR(c.tolerance, 0.10, 1e-12);
   EXPECT_TRUE(c.within);
-  EXPECT_FALSE(cell::check_wall_pressure(1110.0, 30.0, 1000.0, 0.04).within);
+  EXPECT_FALSE(check(1110.0, 30.0, 0.04).within);
   // The measure phase's error alone when the selection's is unknown.
-  c = cell::check_wall_pressure(1000.0, 30.0, 1000.0, NAN);
+  c = check(1000.0, 30.0, NAN);
   EXPECT_NEAR(c.sem, 0.03, 1e-12);
+  EXPECT_TRUE(std::isnan(c.selection_sem));
+}
+
+TEST(WallPressureCheck, TheWanderEstimateScalesTheMeasureErrorToTheSelectionTime) {
+  // Paper phases: T_m = 4 s, T_s = 1 s of phase 1 + 0.65 s of servo; a 2 %
+  // measure SE gives a selection error of 2 % sqrt(2 * 4 / 1.65) = 4.40 %.
+  const double Ts = cell::gap_selection_time(protocol(2.0, 2.0, 4.0));
+  EXPECT_NEAR(Ts, 1.65, 1e-12);
+  auto c = cell::check_wall_pressure(1000.0, 20.0, 1000.0, 0.015, 4.0, Ts);
+  EXPECT_NEAR(c.selection_sem_wander, 0.02 * std::sqrt(8.0 / 1.65), 1e-12);
+  EXPECT_NEAR(c.selection_sem, c.selection_sem_wander, 1e-15);  // the larger one counts
+  EXPECT_NEAR(c.sem, std::hypot(0.02, 0.02 * std::sqrt(8.0 / 1.65)), 1e-12);
+  // A 9 % deviation: outside the windows-only tolerance (2 x 2.5 %), inside this one.
+  EXPECT_FALSE(cell::check_wall_pressure(1090.0, 20.0, 1000.0, 0.015, 4.0, 0.0).within);
+  EXPECT_TRUE(cell::check_wall_pressure(1090.0, 20.0, 1000.0, 0.015, 4.0, Ts).within);
+  // Longer selection windows shrink it; a larger windows' error wins.
+  EXPECT_LT(cell::check_wall_pressure(1000.0, 20.0, 1000.0, 0.0, 4.0, 7.0).selection_sem,
+            c.selection_sem);
+  EXPECT_NEAR(cell::check_wall_pressure(1000.0, 20.0, 1000.0, 0.08, 4.0, Ts).selection_sem, 0.08,
+              1e-15);
+  EXPECT_TRUE(std::isnan(cell::wander_selection_sem(0.02, 4.0, 0.0)));
+}
+
+TEST(WallPressureCheck, ASummaryOfAnEarlierBuildGetsTheCurrentCheck) {
+  // The keys an earlier build wrote: its check had no wander estimate.
+  auto j = nlohmann::json::parse(R"({
+    "case": {"flow": {"pressure": 1000.0},
+             "run": {"pressure_time": 2.0, "settle_time": 2.0, "measure_time": 4.0}},
+    "adaptive_measure": {"measure_time": 4.0},
+    "measure": {"wall_pressure": {"mean": 899.0, "sem": 21.0},
+                "wall_pressure_check": {"ratio": 0.899, "measure_sem": 0.021,
+                                        "selection_sem": 0.020, "within": false}}})");
+  ASSERT_TRUE(cell::refresh_wall_pressure_check(j));
+  const auto& c = j["measure"]["wall_pressure_check"];
+  EXPECT_NEAR(c["selection_sem_windows"].get<double>(), 0.020, 1e-15);
+  EXPECT_NEAR(c["selection_sem_wander"].get<double>(), 0.021 * std::sqrt(8.0 / 1.65), 1e-12);
+  EXPECT_NEAR(c["ratio"].get<double>(), 0.899, 1e-12);
+  EXPECT_TRUE(c["within"].get<bool>());  // 10.1 % off, tolerance 2 x 5.1 %
+  EXPECT_FALSE(cell::refresh_wall_pressure_check(j));  // already current
+  // A summary without the keys is refused, not guessed.
+  auto bad = nlohmann::json::parse(R"({"measure": {"wall_pressure_check": {}}})");
+  EXPECT_THROW(cell::refresh_wall_pressure_check(bad), nlohmann::json::exception);
 }
