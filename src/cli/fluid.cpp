@@ -28,6 +28,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "measure/neighbourhood.hpp"
 #include "cli/inputs.hpp"
 #include "fluid/fluid.hpp"
 #include "fluid/post_processing.hpp"
@@ -155,12 +156,17 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
     // +z/+x; reynolds = rho d_i u_s/eta and drag_coefficient = 8|F_D|/(rho
     // pi d_i^2 u_s^2) with the grains' rho (paper Sec. 3.2, as results.csv
     // drag_law.*); then the analogue's parameters and the solver's settings,
-    // the same on every row (read by the report and fluid_data.py).
+    // the same on every row (read by the report and fluid_data.py). The
+    // surface scalars are those of the granular summary's "neighbourhood"
+    // (measure/neighbourhood.hpp), from the fluid's surface map; pressures
+    // are absolute (P0 added, paper Sec. 2.2), as the paper compares them.
     // outer_radius is in units of a.
     static constexpr io::CsvColumn kColumns[] = {
         {"slip_velocity", "m/s"}, {"slip_scaled", "1"}, {"lift", "N"}, {"drag", "N"},
         {"torque_y", "N m"}, {"lift_leading_hemisphere", "N"}, {"lift_positive_pressure", "N"},
-        {"reynolds", "1"}, {"drag_coefficient", "1"}, {"d", "m"}, {"rho", "kg/m3"},
+        {"reynolds", "1"}, {"drag_coefficient", "1"}, {"leading_abs_P_z", "Pa"},
+        {"trailing_min_pressure", "Pa"}, {"abs_P_z", "N"}, {"abs_tau_z", "N"},
+        {"d", "m"}, {"rho", "kg/m3"},
         {"rho_f", "kg/m3"}, {"eta", "Pa s"}, {"a", "m"}, {"gamma0", "1/s"}, {"P0", "Pa"},
         {"wall", ""}, {"grid", ""}, {"grid_size", ""}, {"far_field", ""}, {"outer_radius", "1"},
         {"outer_condition", ""}};
@@ -190,9 +196,23 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
       const double reynolds = theory::intruder_reynolds(rho, di, slips[q], f.viscosity);
       const double drag_coefficient =
           slips[q] != 0 ? theory::drag_coefficient(r.drag, rho, di, slips[q]) : NAN;
-      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n",
+      std::vector<measure::SurfaceBin> bins;
+      for (const auto& c : r.surface) {
+        measure::SurfaceBin b;
+        b.theta = c.theta; b.phi = c.phi;
+        b.nx = c.nx; b.ny = c.ny; b.nz = c.nz;
+        b.area = c.area;
+        b.pressure = c.pressure;
+        b.shear_x = c.shear_x; b.shear_y = c.shear_y; b.shear_z = c.shear_z;
+        b.P_z = c.P_z; b.tau_z = c.tau_z; b.sigma_z = c.sigma_z;
+        bins.push_back(b);
+      }
+      const auto nb = measure::neighbourhood_scalars(bins, {}, f.radius, d, slips[q]);
+      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
+                         "{:.10g},{:.10g},{:.10g},{:.10g},{}\n",
                          slips[q], slips[q] / uscale, r.lift, r.drag, r.torque_y,
                          r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient,
+                         nb.leading_abs_P_z, nb.trailing_min_pressure, nb.abs_P_z, nb.abs_tau_z,
                          parameters);
       csv.flush();
       const std::string tag = slip_tag(slips[q]);

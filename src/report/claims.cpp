@@ -59,7 +59,7 @@ const std::vector<std::string> kClaimKeys = {
     "where",   "quantity", "over",        "paper",     "tolerance", "band",    "above",
     "below",   "paper_text", "justification", "sigma", "against",   "match",   "mirror",
     "combine", "along",   "direction",    "missing"};
-const std::vector<std::string> kAgainstKeys = {"group", "where", "quantity"};
+const std::vector<std::string> kAgainstKeys = {"group", "where", "quantity", "source"};
 const std::vector<std::string> kFilterOps = {"<=", ">=", "!=", "=", "<", ">"};
 
 class Reader {
@@ -318,6 +318,10 @@ Claim read_claim(const toml::table& t, const Reader& base_reader, double default
     r.check_keys(*a->as_table(), kAgainstKeys, " in 'against'");
     c.against = r.selection(*a->as_table());
     if (c.against.quantity.empty()) c.against.quantity = c.cases.quantity;
+    const std::string as = r.choice(*a->as_table(), "source", {"results", "fits", "fluid"}, source);
+    c.against_source = as == "fits" ? Source::Fits : as == "fluid" ? Source::Fluid : Source::Results;
+    if (c.against_source == Source::Fluid && !c.against.groups.empty())
+      r.fail(*a->as_table()->get("group"), "group has no meaning for source = \"fluid\" in 'against'");
     if (const toml::node* m = t.get("mirror")) {
       auto b = m->as_boolean();
       if (!b) r.fail(*m, "mirror must be true or false");

@@ -55,6 +55,7 @@ struct Claim {
   Over over = Over::Each;
   // paired
   Selection against;
+  Source against_source = Source::Results;  // against.source: its own table (default: source)
   std::vector<std::string> match;  // keys rows are matched on
   bool mirror = false;             // match the first key of `match` at -value
   Combine combine = Combine::Difference;

@@ -136,6 +136,9 @@ class View {
   int key_column(const std::string& k) const {
     if (t_.has(k)) return t_.index(k);
     if (s_ == Source::Results) return t_.index("case." + k);
+    // fluid.csv rows by the case keys of the flow they solve
+    if (s_ == Source::Fluid && k == "flow.slip_velocity") return t_.index("slip_velocity");
+    if (s_ == Source::Fluid && k == "flow.slip_velocity_scaled") return t_.index("slip_scaled");
     if (s_ == Source::Fits)
       for (const auto& [ck, fk] : kDataSetKeys)
         if (ck == k) return t_.index(fk);
@@ -470,10 +473,15 @@ std::string keys_text(const View& v, std::size_t r, const std::vector<std::strin
   return fmt::format("{}", fmt::join(parts, " "));
 }
 
+std::string no_columns(Source s, const std::vector<std::string>& columns) {
+  return fmt::format("{} has no column {} (granlift does not write it yet, or the table predates it)",
+                     table_name(s), fmt::format("'{}'", fmt::join(columns, "', '")));
+}
+
 void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
   std::set<std::string> seen;
   needed_cases(c.cases, c.source, d, res, seen);
-  if (c.kind == Kind::Paired) needed_cases(c.against, c.source, d, res, seen);
+  if (c.kind == Kind::Paired) needed_cases(c.against, c.against_source, d, res, seen);
   const Table* t = table_for(c.source, d);
   if (!t) {
     res.reasons.push_back(fmt::format("no {} in {} ({})", table_name(c.source), d.dir.string(),
@@ -482,19 +490,26 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
   }
   const View v(*t, c.source, d.results ? &*d.results : nullptr);
   const Expression e(c.cases.quantity);
-  auto missing_columns = v.absent(e);
+  if (const auto absent = v.absent(e); !absent.empty()) {
+    res.reasons.push_back(no_columns(c.source, absent));
+    return;
+  }
+  // The rows of `against`: the same table, or (against.source) another.
   std::optional<Expression> eb;
+  std::optional<View> va;
   if (c.kind == Kind::Paired) {
     eb.emplace(c.against.quantity);
-    for (const auto& m : v.absent(*eb))
-      if (std::find(missing_columns.begin(), missing_columns.end(), m) == missing_columns.end())
-        missing_columns.push_back(m);
-  }
-  if (!missing_columns.empty()) {
-    res.reasons.push_back(fmt::format(
-        "{} has no column {} (granlift does not write it yet, or the table predates it)",
-        table_name(c.source), fmt::format("'{}'", fmt::join(missing_columns, "', '"))));
-    return;
+    const Table* ta = table_for(c.against_source, d);
+    if (!ta) {
+      res.reasons.push_back(fmt::format("no {} in {} ({})", table_name(c.against_source),
+                                        d.dir.string(), how_to_make(c.against_source)));
+      return;
+    }
+    va.emplace(*ta, c.against_source, d.results ? &*d.results : nullptr);
+    if (const auto absent = va->absent(*eb); !absent.empty()) {
+      res.reasons.push_back(no_columns(c.against_source, absent));
+      return;
+    }
   }
   const auto rows = rows_of(v, c.cases, e, res);
   switch (c.kind) {
@@ -502,7 +517,7 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
       for (const auto& [r, m] : rows) res.items.push_back({v.label(r), m, true});
       break;
     case Kind::Paired: {
-      const auto other = rows_of(v, c.against, *eb, res);
+      const auto other = rows_of(*va, c.against, *eb, res);
       for (const auto& [r, m] : rows) {
         std::vector<const std::pair<std::size_t, Measured>*> hits;
         for (const auto& o : other) {
@@ -511,7 +526,7 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
             std::string a = v.key(r, c.match[k]);
             if (k == 0 && c.mirror)
               if (const auto x = to_number(a)) a = fmt::format("{}", -*x);
-            same = same_value(a, v.key(o.first, c.match[k]));
+            same = same_value(a, va->key(o.first, c.match[k]));
           }
           if (same) hits.push_back(&o);
         }
@@ -521,7 +536,7 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
                                                             : keys_text(v, r, c.match)));
           continue;
         }
-        res.items.push_back({fmt::format("{} vs {}", v.label(r), v.label(hits[0]->first)),
+        res.items.push_back({fmt::format("{} vs {}", v.label(r), va->label(hits[0]->first)),
                              combine(c.combine, m, hits[0]->second), true});
       }
       break;

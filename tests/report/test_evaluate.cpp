@@ -259,6 +259,56 @@ justification = "j"
   EXPECT_DOUBLE_EQ(r[0].missing_particle_steps, r[0].missing[0].particle_steps);
 }
 
+TEST_F(SyntheticStudy, PairedAgainstTheFluidMatchesOnTheSlipVelocity) {
+  // Two granular cases (u_s = 0.1, 0.3 m/s) against the fluid solution at
+  // the same u_s; the fluid row at 0.2 m/s has no granular partner.
+  write(dir / "results.csv",
+        "name,status,groups,case.intruder.size_ratio,case.flow.slip_velocity,"
+        "neighbourhood.abs_tau_z\n"
+        "a,done,r3,3,0.1,0.02\n"
+        "b,done,r3,3,0.30000000000000004,0.06\n");
+  write(dir / "fluid" / "fluid.csv",
+        "slip_velocity,slip_scaled,abs_tau_z\n0.1,1,0.1\n0.2,2,0.2\n0.3,3,0.2\n");
+  const auto d = load_study_data(dir);
+  const auto f = parse_claims(R"([[claim]]
+id = "ratio"
+figure = "fig14"
+statement = "s"
+kind = "paired"
+group = "r3"
+quantity = "neighbourhood.abs_tau_z"
+against = { source = "fluid", quantity = "abs_tau_z" }
+match = ["flow.slip_velocity"]
+combine = "ratio"
+over = "min"
+band = [0.1, 0.25]
+justification = "j"
+)", "x.toml");
+  const auto r = evaluate(f, d);
+  ASSERT_EQ(r.size(), 1u);
+  ASSERT_EQ(r[0].items.size(), 2u);
+  EXPECT_NEAR(r[0].items[0].m.value, 0.2, 1e-12);  // 0.02 / 0.1
+  EXPECT_NEAR(r[0].items[1].m.value, 0.3, 1e-12);  // 0.06 / 0.2
+  EXPECT_NEAR(r[0].value->value, 0.2, 1e-12);      // the smaller
+  EXPECT_EQ(r[0].verdict, Verdict::Pass);
+  // No fluid table: not run, saying which table.
+  fs::remove(dir / "fluid" / "fluid.csv");
+  const auto r2 = evaluate(f, load_study_data(dir));
+  EXPECT_EQ(r2[0].verdict, Verdict::NotRun);
+  EXPECT_TRUE(any_reason(r2[0], "no fluid/fluid.csv"));
+  // A group for the fluid side is refused.
+  EXPECT_THROW(parse_claims(R"([[claim]]
+id = "x"
+figure = "f"
+statement = "s"
+kind = "paired"
+quantity = "q"
+against = { source = "fluid", group = "g" }
+band = [0, 1]
+justification = "j"
+)", "x.toml"), ClaimsError);
+}
+
 TEST_F(SyntheticStudy, MalformedTableIsAnError) {
   write(dir / "fits.csv", "a,b\n1,2,3\n");
   try {
