@@ -21,7 +21,7 @@ study=examples/paper-campaign.toml
 out=runs/campaign
 keep=validation/campaign
 exe="${GRANLIFT:-build/granlift}"
-groups="${CAMPAIGN_GROUPS:-fig12a-imposed,fig2,fig12a-free,fig3,figA1,fig4a,fig4b,fig4c,fig4c-r2}"
+groups="${CAMPAIGN_GROUPS:-fig12a-imposed,fig2,fig12a-free,fig3,figA1,fig4a,fig4b,fig4c,fig4c-r2,fig12a-imposed-r3}"
 files=(summary.json case.toml provenance.json)
 
 copy_finished() {  # from to: every case of `from` with a summary.json that `to` lacks
