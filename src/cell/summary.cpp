@@ -157,7 +157,8 @@ json run_summary(const ShearCell& cell, const std::vector<measure::Sample>& samp
                 {"neighbourhood.trailing_packing_fraction", "1"},
                 {"neighbourhood.leading_abs_P_z", "Pa"},
                 {"neighbourhood.trailing_min_pressure", "Pa"}, {"neighbourhood.abs_P_z", "N"},
-                {"neighbourhood.abs_tau_z", "N"}, {"neighbourhood.abs_tau_z_over_abs_P_z", "1"}};
+                {"neighbourhood.abs_tau_z", "N"}, {"neighbourhood.abs_tau_z_over_abs_P_z", "1"},
+                {"neighbourhood.passes_over_top", "1"}};
   return j;
 }
 

@@ -166,6 +166,7 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
         {"torque_y", "N m"}, {"lift_leading_hemisphere", "N"}, {"lift_positive_pressure", "N"},
         {"reynolds", "1"}, {"drag_coefficient", "1"}, {"leading_abs_P_z", "Pa"},
         {"trailing_min_pressure", "Pa"}, {"abs_P_z", "N"}, {"abs_tau_z", "N"},
+        {"passes_over_top", "1"},
         {"d", "m"}, {"rho", "kg/m3"},
         {"rho_f", "kg/m3"}, {"eta", "Pa s"}, {"a", "m"}, {"gamma0", "1/s"}, {"P0", "Pa"},
         {"wall", ""}, {"grid", ""}, {"grid_size", ""}, {"far_field", ""}, {"outer_radius", "1"},
@@ -207,26 +208,26 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
         b.P_z = c.P_z; b.tau_z = c.tau_z; b.sigma_z = c.sigma_z;
         bins.push_back(b);
       }
-      const auto nb = measure::neighbourhood_scalars(bins, {}, f.radius, d, slips[q]);
-      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
-                         "{:.10g},{:.10g},{:.10g},{:.10g},{}\n",
-                         slips[q], slips[q] / uscale, r.lift, r.drag, r.torque_y,
-                         r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient,
-                         nb.leading_abs_P_z, nb.trailing_min_pressure, nb.abs_P_z, nb.abs_tau_z,
-                         parameters);
-      csv.flush();
-      const std::string tag = slip_tag(slips[q]);
-      fluid::write_surface_csv(opt->out + "/fluid_surface_" + tag + ".csv", r.surface);
-      fluid::write_field_csv(opt->out + "/fluid_field_" + tag + ".csv", r.field);
       // Pathlines of the y = 0 plane velocity relative to the intruder (RK4,
       // bilinear between the fluid_field points) with the fig-9 seeding of
       // the granular ones (measure::fig9_seeding), on the inflow edge of the
       // sampled window |x| <= field_half_width a.
       const fluid::PlaneFieldVelocity plane(r.field, f.radius);
-      measure::write_pathlines(
-          opt->out + "/fluid_pathlines_" + tag + ".csv",
-          measure::integrate_pathlines(plane, {plane.x_min(), plane.x_max(), false},
-                                       measure::fig9_seeding(di, d, slips[q], gamma0)));
+      const auto lines = measure::integrate_pathlines(
+          plane, {plane.x_min(), plane.x_max(), false}, measure::fig9_seeding(di, d, slips[q], gamma0));
+      auto nb = measure::neighbourhood_scalars(bins, {}, f.radius, d, slips[q]);
+      nb.passes_over_top = measure::passes_over_top(lines, slips[q]);
+      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
+                         "{:.10g},{:.10g},{:.10g},{:.10g},{:g},{}\n",
+                         slips[q], slips[q] / uscale, r.lift, r.drag, r.torque_y,
+                         r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient,
+                         nb.leading_abs_P_z, nb.trailing_min_pressure, nb.abs_P_z, nb.abs_tau_z,
+                         nb.passes_over_top, parameters);
+      csv.flush();
+      const std::string tag = slip_tag(slips[q]);
+      fluid::write_surface_csv(opt->out + "/fluid_surface_" + tag + ".csv", r.surface);
+      fluid::write_field_csv(opt->out + "/fluid_field_" + tag + ".csv", r.field);
+      measure::write_pathlines(opt->out + "/fluid_pathlines_" + tag + ".csv", lines);
     }
     ctx.exit_code = 0;
   });

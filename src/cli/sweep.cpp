@@ -3,6 +3,7 @@
 // `--prepare DIR` it writes them for Slurm or GNU parallel instead
 // (docs/cluster.md).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "cell/wall_pressure_check.hpp"
 #include "cli/commands.hpp"
 #include "io/atomic_file.hpp"
+#include "measure/pathlines.hpp"
 #include "study/cost.hpp"
 #include "study/dry_run.hpp"
 #include "study/gather.hpp"
@@ -68,27 +70,39 @@ study::Study only_groups(const study::Study& s, const std::vector<std::string>& 
 }
 
 // --refresh-checks: DIR/cases/*/summary.json of earlier builds get the
-// current wall-pressure check (cell::refresh_wall_pressure_check).
+// current wall-pressure check (cell::refresh_wall_pressure_check) and, from
+// the case's pathlines.csv, the blocking indicator (measure::passes_over_top).
 void refresh_checks(const std::string& dir) {
   namespace fs = std::filesystem;
   const fs::path cases = fs::path(dir) / "cases";
   if (!fs::is_directory(cases)) return;
-  int changed = 0;
+  int refreshed = 0;
   for (const auto& e : fs::directory_iterator(cases)) {
     const auto path = e.path() / "summary.json";
     if (!fs::is_regular_file(path)) continue;
     try {
       std::ifstream f(path);
       auto j = nlohmann::json::parse(f);
-      if (!cell::refresh_wall_pressure_check(j)) continue;
+      bool changed = cell::refresh_wall_pressure_check(j);
+      // The blocking indicator, from the run's pathlines.
+      const auto lines = e.path() / "pathlines.csv";
+      if (j.contains("neighbourhood") && j["neighbourhood"].is_object() &&
+          !j["neighbourhood"].contains("passes_over_top") && fs::is_regular_file(lines)) {
+        const double v = measure::passes_over_top(measure::read_pathlines(lines.string()),
+                                                  j.at("case").at("flow").at("slip_velocity").get<double>());
+        j["neighbourhood"]["passes_over_top"] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+        changed = true;
+      }
+      if (!changed) continue;
       io::write_file_atomically(path.string(), j.dump(2) + "\n");
-      ++changed;
-    } catch (const nlohmann::json::exception& x) {
-      std::cerr << "granlift sweep: warning: " << path.string()
-                << ": wall-pressure check not refreshed (" << x.what() << ")\n";
+      ++refreshed;
+    } catch (const std::exception& x) {  // a summary without the keys, an unreadable pathlines.csv
+      std::cerr << "granlift sweep: warning: " << path.string() << ": not refreshed (" << x.what()
+                << ")\n";
     }
   }
-  std::cerr << fmt::format("[sweep] refreshed the wall-pressure check of {} summaries\n", changed);
+  std::cerr << fmt::format("[sweep] refreshed {} summaries (wall-pressure check, blocking indicator)\n",
+                           refreshed);
 }
 
 void print_prepared(const study::Study& s, const SweepArgs& a, const study::PrepareReport& r) {
@@ -128,7 +142,8 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_flag("--refresh-checks", a->refresh_checks,
                 "with --gather-only: first give every summary.json written by an earlier "
                 "build the current wall-pressure check (measure.wall_pressure_check; "
-                "docs/shear-cell.md), rewriting it in place")
+                "docs/shear-cell.md) and the blocking indicator from its pathlines.csv "
+                "(neighbourhood.passes_over_top), rewriting it in place")
       ->needs(gat);
   auto* prep = cmd->add_option("--prepare", a->prepare,
                                "write every case and a Slurm array script (DIR/sweep.sbatch) "

@@ -62,10 +62,15 @@ class Microstructure {
   // and the field, part 2).
   void write_outputs(double time, const Box& box, double half_gap) const;
   // The surroundings' scalars of the maps so far (measure/neighbourhood.hpp),
-  // with the trailing region one bed diameter `d` wide.
+  // with the trailing region one bed diameter `d` wide, and the blocking
+  // indicator of the pathlines that pathlines.csv holds.
   NeighbourhoodScalars neighbourhood(double slip_velocity, double d) const {
-    return neighbourhood_scalars(surface_.bins(), field_.bins(), s_.intruder_radius, d,
-                                 slip_velocity);
+    auto n = neighbourhood_scalars(surface_.bins(), field_.bins(), s_.intruder_radius, d,
+                                   slip_velocity);
+    if (field_.samples() > 0)
+      n.passes_over_top = passes_over_top(
+          field_.pathlines(s_.path_spacing, s_.path_z_max, s_.path_t_max, s_.path_dt), slip_velocity);
+    return n;
   }
 
   const SurfaceMap& surface() const { return surface_; }

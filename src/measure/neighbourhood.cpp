@@ -48,6 +48,7 @@ nlohmann::json to_json(const NeighbourhoodScalars& s) {
           {"trailing_min_pressure", num(s.trailing_min_pressure)},
           {"abs_P_z", num(s.abs_P_z)},
           {"abs_tau_z", num(s.abs_tau_z)},
+          {"passes_over_top", num(s.passes_over_top)},
           {"abs_tau_z_over_abs_P_z", num(s.abs_P_z > 0 ? s.abs_tau_z / s.abs_P_z : NAN)}};
 }
 

@@ -29,6 +29,7 @@ struct NeighbourhoodScalars {
   double trailing_min_pressure = NAN;  // Pa, the smallest bin pressure on the trailing hemisphere
   double abs_P_z = NAN;                // N, sum of |P_z| A over the sphere
   double abs_tau_z = NAN;              // N, sum of |tau_z| A over the sphere
+  double passes_over_top = NAN;        // 1 / 0: the blocking indicator (measure/pathlines.hpp)
 };
 
 // `radius`: the intruder's, m; `shell`: the width of the trailing region,

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
 
+#include <fmt/format.h>
 #include <fmt/printf.h>
 
 #include "io/atomic_file.hpp"
@@ -60,12 +64,42 @@ std::vector<PathPoint> integrate_pathlines(const PlaneVelocity& velocity, const 
   return out;
 }
 
+double passes_over_top(const std::vector<PathPoint>& lines, double slip_velocity) {
+  if (lines.empty()) return NAN;
+  const double lead = slip_velocity >= 0 ? 1.0 : -1.0;  // the side the flow comes from
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const PathPoint& a = lines[k - 1];
+    const PathPoint& b = lines[k];
+    if (a.line != b.line) continue;
+    if (lead * a.x > 0 && lead * b.x <= 0 && lead * 0.5 * (a.z + b.z) > 0) return 1.0;
+  }
+  return 0.0;
+}
+
 void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines) {
   io::write_units_sidecar(path, kPathlineColumns);
   io::write_file_atomically(path, [&](std::ostream& f) {
     f << io::csv_header(kPathlineColumns) << '\n';
     for (const auto& q : lines) f << fmt::sprintf("%d,%.6g,%.9g,%.9g\n", q.line, q.t, q.x, q.z);
   });
+}
+
+std::vector<PathPoint> read_pathlines(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string row;
+  if (!std::getline(in, row) || row != "line,t,x,z")
+    throw std::runtime_error(path + ": the first line is not the header line,t,x,z");
+  std::vector<PathPoint> out;
+  for (int n = 2; std::getline(in, row); ++n) {
+    std::istringstream ss(row);
+    PathPoint p;
+    char c1 = 0, c2 = 0, c3 = 0;
+    if (!(ss >> p.line >> c1 >> p.t >> c2 >> p.x >> c3 >> p.z) || c1 != ',' || c2 != ',' || c3 != ',')
+      throw std::runtime_error(fmt::format("{}:{}: not four numbers line,t,x,z", path, n));
+    out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace granlift::measure

@@ -53,6 +53,14 @@ struct PathlineWindow {
 std::vector<PathPoint> integrate_pathlines(const PlaneVelocity& velocity, const PathlineWindow& window,
                                            const PathlineSeeding& seeding);
 
+// The blocking indicator of Sec. 3.4 (Fig. 9): 1 when some line crosses
+// x = 0 over the intruder against the slip (for u_s > 0: from +x to -x at
+// z > 0, the flow passing over its top from right to left; mirrored for
+// u_s < 0), 0 when none does (blocking: the lines above the intruder
+// reverse before x = 0), NaN without lines. At u_s = 0 it reads the u_s > 0
+// side.
+double passes_over_top(const std::vector<PathPoint>& lines, double slip_velocity);
+
 // The columns of a pathlines CSV: the line's number, the time from its seed
 // and the point relative to the intruder centre.
 inline constexpr io::CsvColumn kPathlineColumns[] = {{"line", "1"}, {"t", "s"}, {"x", "m"}, {"z", "m"}};
@@ -60,5 +68,9 @@ inline constexpr io::CsvColumn kPathlineColumns[] = {{"line", "1"}, {"t", "s"}, 
 // PATH ("line,t,x,z", one row per point) and its units sidecar, written
 // atomically (io::write_file_atomically).
 void write_pathlines(const std::string& path, const std::vector<PathPoint>& lines);
+
+// A file write_pathlines wrote; throws std::runtime_error naming the file
+// and line when it cannot be read or a row is not four numbers.
+std::vector<PathPoint> read_pathlines(const std::string& path);
 
 }  // namespace granlift::measure

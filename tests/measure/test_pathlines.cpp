@@ -111,3 +111,52 @@ TEST(Pathlines, CsvHasItsHeaderFirst) {
   std::filesystem::remove(path);
   std::filesystem::remove(units);
 }
+
+TEST(Pathlines, BlockingIndicatorSeesTheFlowPassOverTheTop) {
+  // Shear flow relative to the intruder, u = gamma0 z - u_s (u_s > 0): the
+  // lines between the intruder and the zero-velocity plane run from +x to
+  // -x over its top.
+  const double g = 5.0, us = 0.1;
+  const gm::PlaneVelocity shear = [&](double, double z, double& u, double& w) {
+    u = g * z - us;
+    w = 0;
+    return true;
+  };
+  const auto lines = gm::integrate_pathlines(shear, {-0.05, 0.05, false}, {0.005, 0.04, 5.0, 0.01});
+  EXPECT_EQ(gm::passes_over_top(lines, us), 1.0);
+  // Blocking: above the intruder the line turns back before x = 0; below,
+  // a line passes under it (z < 0), which is not over the top.
+  const std::vector<gm::PathPoint> blocked = {
+      {0, 0.0, 0.05, 0.01}, {0, 0.1, 0.02, 0.012}, {0, 0.2, 0.005, 0.02}, {0, 0.3, 0.03, 0.03},
+      {1, 0.0, 0.05, -0.01}, {1, 0.1, 0.0, -0.012}, {1, 0.2, -0.05, -0.01}};
+  EXPECT_EQ(gm::passes_over_top(blocked, us), 0.0);
+  // Mirrored (u_s < 0: the flow comes from -x and passes under the bottom).
+  std::vector<gm::PathPoint> mirrored = blocked;
+  for (auto& p : mirrored) p.x = -p.x, p.z = -p.z;
+  EXPECT_EQ(gm::passes_over_top(mirrored, -us), 0.0);
+  // Line 1 (now from -x to +x at z > 0) is on the far side for u_s < 0;
+  // moved to z < 0 it passes over the mirrored top.
+  for (int k : {4, 5, 6}) mirrored[static_cast<std::size_t>(k)].z = -0.012;
+  EXPECT_EQ(gm::passes_over_top(mirrored, -us), 1.0);
+  EXPECT_TRUE(std::isnan(gm::passes_over_top({}, us)));
+  // Two lines are not one: the last point of a line and the first of the
+  // next do not make a crossing.
+  EXPECT_EQ(gm::passes_over_top({{0, 0.0, 0.01, 0.01}, {1, 0.0, -0.01, 0.01}}, us), 0.0);
+}
+
+TEST(Pathlines, ReadGivesBackWhatWriteWrote) {
+  const auto path = std::filesystem::temp_directory_path() / "granlift_pathlines_read.csv";
+  const std::vector<gm::PathPoint> lines = {{0, 0.0, 0.05, 0.01}, {0, 0.01, 0.02, 0.0125}, {3, 0.0, -0.5, -1e-3}};
+  gm::write_pathlines(path.string(), lines);
+  const auto back = gm::read_pathlines(path.string());
+  ASSERT_EQ(back.size(), lines.size());
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    EXPECT_EQ(back[k].line, lines[k].line);
+    EXPECT_DOUBLE_EQ(back[k].x, lines[k].x);
+    EXPECT_DOUBLE_EQ(back[k].z, lines[k].z);
+  }
+  std::ofstream(path) << "line,t,x,z\n0,0,1\n";
+  EXPECT_THROW(gm::read_pathlines(path.string()), std::runtime_error);
+  std::filesystem::remove(path);
+  std::filesystem::remove(std::filesystem::temp_directory_path() / "granlift_pathlines_read.units.json");
+}
