@@ -48,6 +48,7 @@ const char* to_string(Combine c) {
     case Combine::Difference: return "difference";
     case Combine::Ratio: return "ratio";
     case Combine::Sum: return "sum";
+    case Combine::ShiftRatio: return "shift_ratio";
   }
   return "?";
 }
@@ -58,7 +59,7 @@ const std::vector<std::string> kClaimKeys = {
     "id",      "figure",  "paper_figure", "statement", "kind",      "source",  "group",
     "where",   "quantity", "over",        "paper",     "tolerance", "band",    "above",
     "below",   "paper_text", "justification", "sigma", "against",   "match",   "mirror",
-    "combine", "along",   "direction",    "missing"};
+    "combine", "along",   "direction",    "missing",   "also"};
 const std::vector<std::string> kAgainstKeys = {"group", "where", "quantity", "source"};
 const std::vector<std::string> kFilterOps = {"<=", ">=", "!=", "=", "<", ">"};
 
@@ -304,6 +305,7 @@ Claim read_claim(const toml::table& t, const Reader& base_reader, double default
     forbid("against", "paired");
     forbid("mirror", "paired");
     forbid("combine", "paired");
+    forbid("also", "paired");
   }
   if (c.kind != Kind::Monotonic) {
     forbid("along", "monotonic");
@@ -328,8 +330,23 @@ Claim read_claim(const toml::table& t, const Reader& base_reader, double default
       c.mirror = b->get();
       if (c.mirror && c.match.empty()) r.fail(*m, "mirror = true needs a key in 'match'");
     }
-    const std::string comb = r.choice(t, "combine", {"difference", "ratio", "sum"}, "difference");
-    c.combine = comb == "ratio" ? Combine::Ratio : comb == "sum" ? Combine::Sum : Combine::Difference;
+    const std::string comb =
+        r.choice(t, "combine", {"difference", "ratio", "sum", "shift_ratio"}, "difference");
+    c.combine = comb == "ratio"         ? Combine::Ratio
+                : comb == "sum"         ? Combine::Sum
+                : comb == "shift_ratio" ? Combine::ShiftRatio
+                                        : Combine::Difference;
+    if (const toml::node* al = t.get("also")) {
+      if (c.combine != Combine::ShiftRatio)
+        r.fail(*al, "'also' (a third set) belongs to combine = \"shift_ratio\"");
+      if (!al->as_table()) r.fail(*al, "also must be { group = ..., where = [...], quantity = ... }");
+      r.check_keys(*al->as_table(), {"group", "where", "quantity"}, " in 'also'");
+      c.also = r.selection(*al->as_table());
+      if (c.also->quantity.empty()) c.also->quantity = c.against.quantity;
+    } else if (c.combine == Combine::ShiftRatio) {
+      r.fail(t, "combine = \"shift_ratio\" needs also = { group = ..., where = [...] }: the set c "
+                "of (a - b) / (b - c)");
+    }
   }
   if (c.kind == Kind::Monotonic) {
     c.along = r.string(t, "along", true);

@@ -35,7 +35,7 @@ struct Selection {
 enum class Source { Results, Fits, Fluid };
 enum class Kind { Band, Paired, Monotonic, Spread, NotMeasurableYet };
 enum class Over { Each, Mean, Max, Min };
-enum class Combine { Difference, Ratio, Sum };
+enum class Combine { Difference, Ratio, Sum, ShiftRatio };
 
 struct Claim {
   std::string id;
@@ -59,6 +59,9 @@ struct Claim {
   std::vector<std::string> match;  // keys rows are matched on
   bool mirror = false;             // match the first key of `match` at -value
   Combine combine = Combine::Difference;
+  // combine = "shift_ratio": a third set, (a - b) / (b - c) with c its row
+  // of the same `match` keys (from the table of `against`)
+  std::optional<Selection> also;
   // monotonic
   std::string along;
   bool increasing = true;

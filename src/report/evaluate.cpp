@@ -245,8 +245,16 @@ Measured combine(Combine how, const Measured& a, const Measured& b) {
       const double q = a.value / b.value;
       return {q, std::hypot(a.se / b.value, q * b.se / b.value)};
     }
+    case Combine::ShiftRatio: break;  // three sets: shift_ratio below
   }
   return {};
+}
+
+// (a - b) / (b - c), the SE propagated to first order (a, b, c independent).
+Measured shift_ratio(const Measured& a, const Measured& b, const Measured& c) {
+  const double s = a.value - b.value, t = b.value - c.value, q = s / t;
+  const double da = 1.0 / t, db = -(a.value - c.value) / (t * t), dc = s / (t * t);
+  return {q, std::sqrt(std::pow(da * a.se, 2) + std::pow(db * b.se, 2) + std::pow(dc * c.se, 2))};
 }
 
 std::string keys_text(const View& v, std::size_t r, const std::vector<std::string>& keys) {
@@ -264,6 +272,7 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
   std::set<std::string> seen;
   needed_cases(c.cases, c.source, d, res, seen);
   if (c.kind == Kind::Paired) needed_cases(c.against, c.against_source, d, res, seen);
+  if (c.also) needed_cases(*c.also, c.against_source, d, res, seen);
   const Table* t = table_for(c.source, d);
   if (!t) {
     res.reasons.push_back(fmt::format("no {} in {} ({})", table_name(c.source), d.dir.string(),
@@ -300,9 +309,21 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
       break;
     case Kind::Paired: {
       const auto other = rows_of(*va, c.against, *eb, res);
-      for (const auto& [r, m] : rows) {
+      std::optional<Expression> ec;
+      std::vector<std::pair<std::size_t, Measured>> third;
+      if (c.also) {
+        ec.emplace(c.also->quantity);
+        if (const auto absent = va->absent(*ec); !absent.empty()) {
+          res.reasons.push_back(no_columns(c.against_source, absent));
+          break;
+        }
+        third = rows_of(*va, *c.also, *ec, res);
+      }
+      // The one row of `set` with row r's match keys, or null (with a reason).
+      auto partner = [&](std::size_t r, const std::vector<std::pair<std::size_t, Measured>>& set,
+                         const char* name) -> const std::pair<std::size_t, Measured>* {
         std::vector<const std::pair<std::size_t, Measured>*> hits;
-        for (const auto& o : other) {
+        for (const auto& o : set) {
           bool same = true;
           for (std::size_t k = 0; k < c.match.size() && same; ++k) {
             std::string a = v.key(r, c.match[k]);
@@ -312,14 +333,25 @@ void evaluate_one(const Claim& c, const StudyData& d, ClaimResult& res) {
           }
           if (same) hits.push_back(&o);
         }
-        if (hits.size() != 1) {
-          res.reasons.push_back(fmt::format("{}: {} rows of 'against' match {}", v.label(r), hits.size(),
-                                            c.match.empty() ? std::string("(no match keys)")
-                                                            : keys_text(v, r, c.match)));
+        if (hits.size() == 1) return hits[0];
+        res.reasons.push_back(fmt::format("{}: {} rows of '{}' match {}", v.label(r), hits.size(), name,
+                                          c.match.empty() ? std::string("(no match keys)")
+                                                          : keys_text(v, r, c.match)));
+        return nullptr;
+      };
+      for (const auto& [r, m] : rows) {
+        const auto* b = partner(r, other, "against");
+        if (!b) continue;
+        if (!c.also) {
+          res.items.push_back({fmt::format("{} vs {}", v.label(r), va->label(b->first)),
+                               combine(c.combine, m, b->second), true});
           continue;
         }
-        res.items.push_back({fmt::format("{} vs {}", v.label(r), va->label(hits[0]->first)),
-                             combine(c.combine, m, hits[0]->second), true});
+        const auto* cc = partner(r, third, "also");
+        if (!cc) continue;
+        res.items.push_back({fmt::format("({} - {}) / ({} - {})", v.label(r), va->label(b->first),
+                                         va->label(b->first), va->label(cc->first)),
+                             shift_ratio(m, b->second, cc->second), true});
       }
       break;
     }

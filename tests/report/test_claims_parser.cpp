@@ -214,10 +214,14 @@ TEST(PaperClaims, FileParsesAndCoversThePaper) {
   for (const auto& c : f.claims) {
     EXPECT_FALSE(c.statement.empty()) << c.id;
     EXPECT_FALSE(c.paper_figure.empty()) << c.id;
-    if (c.kind == Kind::NotMeasurableYet) ++not_yet;
-    else EXPECT_FALSE(c.justification.empty()) << c.id;
+    if (c.kind == Kind::NotMeasurableYet) {
+      ++not_yet;
+      EXPECT_FALSE(c.missing.empty()) << c.id;  // says what granlift would have to write
+    } else {
+      EXPECT_FALSE(c.justification.empty()) << c.id;
+    }
   }
-  EXPECT_GE(not_yet, 5);
+  EXPECT_LE(4 * not_yet, static_cast<int>(f.claims.size())) << "most claims are judged";
 }
 
 }  // namespace

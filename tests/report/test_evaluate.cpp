@@ -309,6 +309,44 @@ justification = "j"
 )", "x.toml"), ClaimsError);
 }
 
+TEST_F(SyntheticStudy, ShiftRatioCombinesThreeSets) {
+  // F(+1) = 1.3, F(0) = 1.0, F(-1) = 0.9 at u*_s = 3: (1.3 - 1) / (1 - 0.9) = 3.
+  write(dir / "results.csv",
+        "name,status,groups,case.intruder.angular_velocity_scaled,case.flow.slip_velocity_scaled,"
+        "scaled.lift,scaled.lift_sem\n"
+        "p,done,rot,1,3,1.3,0.01\n"
+        "m,done,rot,-1,3,0.9,0.01\n"
+        "z,done,base,0,3,1.0,0.02\n");
+  const auto d = load_study_data(dir);
+  const auto f = parse_claims(R"([[claim]]
+id = "asym"
+figure = "fig12a"
+statement = "s"
+kind = "paired"
+group = "rot"
+where = ["intruder.angular_velocity_scaled = 1"]
+quantity = "scaled.lift"
+against = { group = "base" }
+also = { group = "rot", where = ["intruder.angular_velocity_scaled = -1"] }
+match = ["flow.slip_velocity_scaled"]
+combine = "shift_ratio"
+band = [2, 3]
+justification = "j"
+)", "x.toml");
+  const auto r = evaluate(f, d);
+  ASSERT_EQ(r[0].items.size(), 1u);
+  EXPECT_NEAR(r[0].value->value, 3.0, 1e-9);
+  // d/da = 1/t, d/db = -(a - c)/t^2, d/dc = s/t^2 with s = 0.3, t = 0.1.
+  EXPECT_NEAR(r[0].value->se, std::sqrt(std::pow(0.01 / 0.1, 2) + std::pow(0.02 * 0.4 / 0.01, 2) +
+                                        std::pow(0.01 * 0.3 / 0.01, 2)),
+              1e-9);
+  EXPECT_EQ(r[0].verdict, Verdict::Pass);
+  const char* head = "[[claim]]\nid = \"x\"\nfigure = \"f\"\nstatement = \"s\"\nkind = \"paired\"\n"
+                     "quantity = \"q\"\nagainst = { group = \"g\" }\nband = [0, 1]\njustification = \"j\"\n";
+  EXPECT_THROW(parse_claims(std::string(head) + "combine = \"shift_ratio\"\n", "x.toml"), ClaimsError);
+  EXPECT_THROW(parse_claims(std::string(head) + "also = { group = \"h\" }\n", "x.toml"), ClaimsError);
+}
+
 TEST_F(SyntheticStudy, MalformedTableIsAnError) {
   write(dir / "fits.csv", "a,b\n1,2,3\n");
   try {
