@@ -131,7 +131,8 @@ TEST(FluidCli, TinyRunWritesTheFourFiles) {
   const fs::path out = d / "out";
   EXPECT_EQ(first_line(out / "fluid.csv"),
             "slip_velocity,slip_scaled,lift,drag,torque_y,lift_leading_hemisphere,lift_positive_pressure,"
-            "reynolds,drag_coefficient,d,rho,rho_f,eta,a,gamma0,P0,wall,grid,grid_size,far_field,"
+            "reynolds,drag_coefficient,leading_abs_P_z,trailing_min_pressure,abs_P_z,abs_tau_z,"
+            "passes_over_top,d,rho,rho_f,eta,a,gamma0,P0,wall,grid,grid_size,far_field,"
             "outer_radius,outer_condition");
   // Every file has its units sidecar.
   for (const char* f : {"fluid.csv", "fluid_surface_0.1.csv", "fluid_field_0.1.csv",
@@ -154,6 +155,13 @@ TEST(FluidCli, TinyRunWritesTheFourFiles) {
   ASSERT_EQ(rows.size(), 1u);
   const auto& q = rows[0];
   EXPECT_DOUBLE_EQ(q.at("d"), 0.005);
+  // The surface scalars of the granular neighbourhood: |P_z| on the leading
+  // hemisphere about P0 |n_z| (P absolute), shear present, an indicator 0/1.
+  EXPECT_GT(q.at("leading_abs_P_z"), 0.3 * 1000.0);
+  EXPECT_LT(q.at("trailing_min_pressure"), q.at("leading_abs_P_z") / 0.3);
+  EXPECT_GT(q.at("abs_tau_z"), 0.0);
+  EXPECT_GT(q.at("abs_P_z"), 0.0);
+  EXPECT_TRUE(q.at("passes_over_top") == 0.0 || q.at("passes_over_top") == 1.0);
   namespace th = granlift::theory;
   const double eta = th::granular_viscosity(
       th::mu_of_I(th::inertial_number(5.0, 0.005, 1000.0, 2500.0)), 1000.0, 5.0);
