@@ -32,6 +32,7 @@
 #include "cli/inputs.hpp"
 #include "fluid/fluid.hpp"
 #include "fluid/post_processing.hpp"
+#include "io/atomic_file.hpp"
 #include "io/case.hpp"
 #include "io/csv_table.hpp"
 #include "measure/pathlines.hpp"
@@ -173,9 +174,10 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
         {"outer_condition", ""}};
     const std::string csv_path = opt->out + "/fluid.csv";
     io::write_units_sidecar(csv_path, kColumns);
-    std::ofstream csv(csv_path);
-    if (!csv) throw std::runtime_error("cannot write " + csv_path);
-    csv << io::csv_header(kColumns) << '\n';
+    // The table is rewritten whole (atomically) after each slip: a reader
+    // during the run sees the slips done so far, never a half-written row.
+    std::string table = io::csv_header(kColumns) + "\n";
+    io::write_file_atomically(csv_path, table);  // no rows yet (not a former run's)
     const std::string parameters = fmt::format(
         "{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{}x{}x{},{},{:g},{}", d, rho,
         f.density, f.viscosity, f.radius, gamma0, P0, opt->wall, explicit_grid ? "explicit" : opt->grid,
@@ -217,13 +219,13 @@ void add_fluid_command(CLI::App& app, CommandContext& ctx) {
           plane, {plane.x_min(), plane.x_max(), false}, measure::fig9_seeding(di, d, slips[q], gamma0));
       auto nb = measure::neighbourhood_scalars(bins, {}, f.radius, d, slips[q]);
       nb.passes_over_top = measure::passes_over_top(lines, slips[q]);
-      csv << fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
+      table += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
                          "{:.10g},{:.10g},{:.10g},{:.10g},{:g},{}\n",
                          slips[q], slips[q] / uscale, r.lift, r.drag, r.torque_y,
                          r.lift_leading_hemisphere, r.lift_positive_pressure, reynolds, drag_coefficient,
                          nb.leading_abs_P_z, nb.trailing_min_pressure, nb.abs_P_z, nb.abs_tau_z,
                          nb.passes_over_top, parameters);
-      csv.flush();
+      io::write_file_atomically(csv_path, table);
       const std::string tag = slip_tag(slips[q]);
       fluid::write_surface_csv(opt->out + "/fluid_surface_" + tag + ".csv", r.surface);
       fluid::write_field_csv(opt->out + "/fluid_field_" + tag + ".csv", r.field);
