@@ -14,16 +14,19 @@ nlohmann::json run_warnings(const nlohmann::json& j, const RunPerformance& perf)
   nlohmann::json w = nlohmann::json::array();
   auto add = [&](const char* code, std::string text) { w.push_back({{"code", code}, {"text", text}}); };
   const auto& m = j.at("measure");
-  const double P0 = j.at("case").at("flow").at("pressure").get<double>();
-  const double Pw = m.at("wall_pressure").at("mean").get<double>();
-  const double dev = (Pw - P0) / P0;
-  if (!(std::abs(dev) <= L::kWallPressureWarnFraction))
+  // The fixed-volume pressure outside the check's tolerance max(1 %, 2 SE),
+  // its SE counting the gap selection's error (cell/wall_pressure_check.hpp).
+  if (m.contains("wall_pressure_check") && !m["wall_pressure_check"].value("within", true)) {
+    const auto& c = m["wall_pressure_check"];
     add("wall_pressure",
-        fmt::format("the measure phase's wall pressure is {:+.1f} % off P0 (more than {:.0f} %): its "
-                    "forces scaled by P0 and by the measured pressure differ "
-                    "(scaled.lift_by_wall_pressure); phases shorter than the bed's compaction "
-                    "(about 1 s) leave it low (docs/shear-cell.md)",
-                    100 * dev, 100 * L::kWallPressureWarnFraction));
+        fmt::format("the measure phase's wall pressure is {:+.1f} % off P0, outside the check's "
+                    "tolerance of {:.1f} % (max(1 %, 2 SE), the SE counting the gap selection's "
+                    "error: measure.wall_pressure_check): the forces scaled by P0 carry that "
+                    "error, scaled.lift_by_wall_pressure does not; longer phases 1 and 2 narrow "
+                    "it (docs/shear-cell.md)",
+                    100 * c.at("relative_deviation").get<double>(),
+                    100 * c.at("tolerance").get<double>()));
+  }
   const double phi = m.at("packing_fraction").at("mean").get<double>();
   if (!(phi >= L::kMinPackingFraction && phi <= L::kMaxPackingFraction))
     add("packing_fraction",

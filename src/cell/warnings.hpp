@@ -1,7 +1,7 @@
 #pragma once
 // The health warnings of a finished run, for summary.json's "warnings" and
 // the console (thresholds: io/case_limits.hpp): each {"code", "text"}.
-//   wall_pressure             measure-phase wall pressure more than 5 % from P0
+//   wall_pressure             measure-phase wall pressure outside max(1 %, 2 SE) of P0
 //   packing_fraction          measure-phase packing fraction outside 0.55-0.62
 //   bed_beyond_walls          bed particles leaked beyond the rough walls
 //   short_measure_phase       fewer than a few lift correlation times measured

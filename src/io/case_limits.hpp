@@ -65,9 +65,6 @@ inline constexpr double kEscapeBoxLengths = 0.5;
 
 // ---- summary warnings (cell/summary.hpp) -----------------------------------
 
-// The measure phase's mean wall pressure against P0 (the paper keeps it
-// within 1 %; beyond 5 % the forces scaled by P0 mislead).
-inline constexpr double kWallPressureWarnFraction = 0.05;
 // Packing fraction of a sheared dense bed of frictional spheres: between
 // random loose packing (0.55) and the jammed limit of the paper's
 // polydisperse bed (about 0.62).

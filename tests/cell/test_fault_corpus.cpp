@@ -265,7 +265,13 @@ TEST(FaultCorpus, SummaryWarningsNameTheirCodes) {
     for (const auto& x : w) s += x["code"].get<std::string>() + " ";
     return s;
   };
-  j["measure"]["wall_pressure"] = est(1000.0 * (1 - 1.01 * io::limits::kWallPressureWarnFraction), 50);
+  // 6 % off but within its tolerance: no warning; outside it: the warning.
+  j["measure"]["wall_pressure_check"] = {{"within", true}, {"relative_deviation", -0.06},
+                                         {"tolerance", 0.08}};
+  EXPECT_TRUE(cell::run_warnings(j, perf).empty()) << cell::run_warnings(j, perf).dump();
+  j["measure"]["wall_pressure_check"] = {{"within", false}, {"relative_deviation", -0.10},
+                                         {"tolerance", 0.08}};
+  EXPECT_NE(cell::run_warnings(j, perf).dump().find("-10.0 % off P0"), std::string::npos);
   j["measure"]["packing_fraction"] = est(0.5, 50);
   j["measure"]["lift"] = est(0.0, 2);
   j["particles"]["bed_beyond_walls"] = 2;
