@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -163,4 +164,53 @@ TEST(Checkpoint, ARecordThatLiesAboutItsLengthIsRefusedNotRead) {
   write_bytes(lie, b);
   EXPECT_NE(refusal(c, lie).find("lie.bin' is damaged: record 'header' claims"), std::string::npos)
       << refusal(c, lie);
+}
+
+TEST(Checkpoint, OneWithoutTheLiftSplitResumesWithNaNForIt) {
+  // A checkpoint of a build before measure::Sample::fz_normal: the same
+  // file without that record (length and CRC sealed again).
+  const auto dir = test_support::scratch("ckpt-old-sample");
+  const std::string path = (dir / "checkpoint.bin").string();
+  std::vector<measure::Sample> samples(3);
+  for (int k = 0; k < 3; ++k) {
+    samples[k].time = 0.001 * (k + 1);
+    samples[k].fz = 0.5 + k;
+    samples[k].fz_normal = 0.25 + k;
+  }
+  {
+    cell::ShearCell a(tiny());
+    write_after(a, 20, path, samples);
+  }
+  const auto now = cell::read_checkpoint_file(path);
+  ASSERT_EQ(now.samples.size(), 3u);
+  EXPECT_EQ(now.samples[2].fz_normal, 2.25);
+
+  std::string b = read_bytes(path);
+  const std::string name = "sample.fz_normal";
+  std::string key(2, '\0');
+  const auto len16 = static_cast<std::uint16_t>(name.size());
+  std::memcpy(key.data(), &len16, 2);
+  key += name;
+  const std::size_t at = b.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t record = 2 + name.size() + 4 + 8 + 3 * sizeof(double);
+  b.erase(at, record);
+  std::uint64_t payload = 0;
+  std::memcpy(&payload, b.data() + 24, sizeof payload);
+  payload -= record;
+  std::memcpy(b.data() + 24, &payload, sizeof payload);
+  const auto crc = static_cast<std::uint32_t>(crc32(
+      crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(b.data()), static_cast<uInt>(b.size() - 4)));
+  std::memcpy(b.data() + b.size() - 4, &crc, 4);
+  const std::string old = (dir / "old.bin").string();
+  write_bytes(old, b);
+
+  const auto then = cell::read_checkpoint_file(old);
+  ASSERT_EQ(then.samples.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(std::isnan(then.samples[k].fz_normal));
+    EXPECT_EQ(then.samples[k].fz, samples[k].fz);
+    EXPECT_EQ(then.samples[k].time, samples[k].time);
+  }
+  EXPECT_EQ(then.extra, "extra bytes");
 }
