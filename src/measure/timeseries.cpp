@@ -2,6 +2,8 @@
 
 #include <ostream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include <fmt/printf.h>
 
@@ -17,11 +19,19 @@ bool write_timeseries(const std::string& path, const std::vector<Sample>& s) {
   }
   return io::try_write_file_atomically(path, [&](std::ostream& f) {
     f << io::csv_header(kTimeseriesColumns) << '\n';
-    for (const auto& r : s)
-      f << fmt::sprintf("%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.9g\n",
-                        r.time, r.phase, r.fx, r.fy, r.fz, r.ty, r.intruder_z, r.intruder_wy,
-                        r.p_top, r.p_bottom, r.z_top, r.z_bottom, r.wall_shear,
-                        r.packing_fraction, r.fz_normal);
+    for (const auto& r : s) {
+      const auto v = timeseries_row(r);
+      std::string row;
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        if (k > 0) row += ',';
+        const std::string_view name = kTimeseriesColumns[k].name;
+        // phase an integer, the packing fraction to 1e-6, the rest to 9 digits
+        row += name == "phase"              ? fmt::sprintf("%d", r.phase)
+               : name == "packing_fraction" ? fmt::sprintf("%.6f", v[k])
+                                            : fmt::sprintf("%.9g", v[k]);
+      }
+      f << row << '\n';
+    }
   });
 }
 

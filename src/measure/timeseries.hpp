@@ -1,6 +1,8 @@
 #pragma once
 // One sample of the shear cell's observables and the CSV it is written to.
+#include <array>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,16 @@ inline constexpr io::CsvColumn kTimeseriesColumns[] = {
     {"packing_fraction", "1"},
     {"intruder_fz_normal", "N"},
 };
+
+// A sample's values in the order of kTimeseriesColumns (phase as a number):
+// the one mapping of Sample to the columns, for the CSV and the Python
+// binding.
+inline std::array<double, std::size(kTimeseriesColumns)> timeseries_row(const Sample& r) {
+  return {r.time,       static_cast<double>(r.phase), r.fx,         r.fy,
+          r.fz,         r.ty,                         r.intruder_z, r.intruder_wy,
+          r.p_top,      r.p_bottom,                   r.z_top,      r.z_bottom,
+          r.wall_shear, r.packing_fraction,           r.fz_normal};
+}
 
 // Writes all samples to `path` and its units sidecar, atomically (temporary
 // file, then rename); false if either cannot be written.

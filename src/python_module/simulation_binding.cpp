@@ -20,6 +20,7 @@
 #include <pybind11/stl.h>
 
 #include "cell/shear_cell.hpp"
+#include "measure/timeseries.hpp"
 #include "python_module/bindings.hpp"
 
 namespace granlift::python {
@@ -27,7 +28,12 @@ namespace {
 
 class PySimulation {
  public:
-  explicit PySimulation(const Case& c) : cell_(std::make_unique<cell::ShearCell>(c.spec)) {}
+  // The intruder's contacts are recorded every step, so that sample() has
+  // the lift's normal part whatever the step (a run records them only where
+  // it samples or maps them).
+  explicit PySimulation(const Case& c) : cell_(std::make_unique<cell::ShearCell>(c.spec)) {
+    cell_->sim().record_intruder_contacts = true;
+  }
 
   cell::ShearCell& cell() { return *cell_; }
 
@@ -140,21 +146,10 @@ y, z, vx, ..., fx, fy, fz, radius, mass) valid until the next step.)")
                              "1 pressure-controlled, 2 fixed-volume settling, 3 measuring")
       .def("sample", [](PySimulation& s) {
         const auto r = s.cell().sample();
+        const auto v = measure::timeseries_row(r);
         py::dict d;
-        d["time"] = r.time;
+        for (std::size_t k = 0; k < v.size(); ++k) d[measure::kTimeseriesColumns[k].name] = v[k];
         d["phase"] = r.phase;
-        d["intruder_fx"] = r.fx;
-        d["intruder_fy"] = r.fy;
-        d["intruder_fz"] = r.fz;
-        d["intruder_ty"] = r.ty;
-        d["intruder_z"] = r.intruder_z;
-        d["intruder_wy"] = r.intruder_wy;
-        d["wall_pressure_top"] = r.p_top;
-        d["wall_pressure_bottom"] = r.p_bottom;
-        d["wall_z_top"] = r.z_top;
-        d["wall_z_bottom"] = r.z_bottom;
-        d["wall_shear_stress"] = r.wall_shear;
-        d["packing_fraction"] = r.packing_fraction;
         return d;
       }, "The observables now, named as timeseries.csv's columns (SI).");
 }

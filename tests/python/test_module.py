@@ -107,6 +107,9 @@ def test_simulation_arrays(tiny_case_file):
     assert f.shape == (n, 3) and np.isfinite(f).all()
     s = sim.sample()
     assert s["phase"] == 1 and s["intruder_fz"] == pytest.approx(f[sim.intruder_index, 2])
+    # The keys are timeseries.csv's columns, the lift's normal part included.
+    assert list(s)[:3] == ["time", "phase", "intruder_fx"] and len(s) == 15
+    assert np.isfinite(s["intruder_fz_normal"])
     with pytest.raises(KeyError, match="one of x, y, z"):
         sim.view("q")
 
