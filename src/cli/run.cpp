@@ -43,6 +43,9 @@ std::string fmt_summary(const nlohmann::json& j) {
   std::string s = "measure phase (mean +- standard error):\n";
   s += fmt::format("  lift F_L            {} N   (F*_L = {:.4g}, u*_s = {:.4g})\n", pm("lift"),
                    j["scaled"]["lift"].get<double>(), j["scaled"]["slip"].get<double>());
+  if (m.contains("lift_normal") && !m["lift_normal"].is_null())
+    s += fmt::format("    of which normal   {} N, frictional {} N\n", pm("lift_normal"),
+                     pm("lift_tangential"));
   s += fmt::format("  drag F_D            {} N\n", pm("drag"));
   s += fmt::format("  wall pressure       {} Pa\n", pm("wall_pressure"));
   s += fmt::format("  packing fraction    {}\n", pm("packing_fraction"));

@@ -37,7 +37,7 @@ TEST(RunCli, TinyCellWritesSummaryAndTimeseries) {
   ASSERT_EQ(run("run " + (d / "case.toml").string() + " --quiet --out " + (d / "out").string()), 0);
   const auto j = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
   for (const char* q : {"lift", "drag", "wall_pressure", "packing_fraction", "friction_coefficient",
-                        "angular_velocity", "intruder_z"}) {
+                        "angular_velocity", "intruder_z", "lift_normal", "lift_tangential"}) {
     ASSERT_TRUE(j["measure"].contains(q)) << q;
     EXPECT_TRUE(j["measure"][q]["mean"].is_number()) << q;
     EXPECT_TRUE(j["measure"][q].contains("sem")) << q;
