@@ -1,8 +1,9 @@
 // Case files: TOML -> CaseSpec, with one clear message per bad input.
 //
-// Every key is described once in a table (kKeys) that drives parsing, type
-// checks, "did you mean" suggestions, JSON and TOML output, so the layout
-// cannot drift between reader and writers.
+// Every key is described once in a table (io/case_keys.hpp) that drives
+// parsing, type checks, "did you mean" suggestions, JSON and TOML output, so
+// the layout cannot drift between reader and writers; the value checks of a
+// resolved case are io/case_check.cpp.
 #include "io/case.hpp"
 
 #include <algorithm>
@@ -20,155 +21,14 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "io/case_keys.hpp"
 #include "io/case_limits.hpp"
 #include "io/suggest.hpp"
 
 namespace granlift::io {
 namespace {
 
-enum class Kind { Real, OptionalReal, Integer, Choice };
-
-// The value of one key as stored in a CaseSpec.
-using Value = std::variant<std::monostate, double, std::int64_t, std::string>;
-
-struct KeyDef {
-  std::string_view section;
-  std::string_view name;
-  Kind kind;
-  std::string_view comment;  // unit / meaning, used in messages and TOML output
-  std::vector<std::string_view> choices;  // Kind::Choice
-  std::function<Value(const CaseSpec&)> get;
-  std::function<void(CaseSpec&, const Value&)> set;
-  std::string full() const { return fmt::format("{}.{}", section, name); }
-};
-
-template <class Enum>
-KeyDef choice_key(std::string_view sec, std::string_view name, std::string_view comment,
-                  std::vector<std::string_view> choices,
-                  std::function<Enum&(CaseSpec&)> ref) {
-  // Choices are listed in the order of the enum's values.
-  auto names = choices;
-  return KeyDef{sec,
-                name,
-                Kind::Choice,
-                comment,
-                choices,
-                [ref, names](const CaseSpec& c) -> Value {
-                  auto& cc = const_cast<CaseSpec&>(c);
-                  return std::string(names.at(static_cast<std::size_t>(ref(cc))));
-                },
-                [ref, names](CaseSpec& c, const Value& v) {
-                  const auto& s = std::get<std::string>(v);
-                  for (std::size_t i = 0; i < names.size(); ++i)
-                    if (names[i] == s) ref(c) = static_cast<Enum>(i);
-                }};
-}
-
-#define GL_REAL(sec, field, member, comment)                                      \
-  KeyDef {                                                                        \
-    #sec, #field, Kind::Real, comment, {},                                        \
-        [](const CaseSpec& c) -> Value { return c.member.field; },               \
-        [](CaseSpec& c, const Value& v) { c.member.field = std::get<double>(v); } \
-  }
-
-const std::vector<KeyDef>& keys() {
-  // Immutable description of the layout (constant data, not state), built
-  // on first use.
-  static const std::vector<KeyDef> k = [] {
-    std::vector<KeyDef> v;
-    v.push_back(GL_REAL(bed, diameter, bed, "m, mean bed particle diameter d"));
-    v.push_back(GL_REAL(bed, polydispersity, bed, "+- fraction of d, uniform distribution"));
-    v.push_back(GL_REAL(bed, density, bed, "kg/m3, particle density (bed and intruder)"));
-    v.push_back(GL_REAL(material, youngs_modulus, material, "Pa, Young's modulus E"));
-    v.push_back(GL_REAL(material, poisson_ratio, material, "Poisson's ratio nu"));
-    v.push_back(GL_REAL(material, friction, material, "particle friction coefficient mu_p"));
-    v.push_back(GL_REAL(material, restitution, material, "coefficient of restitution e"));
-    v.push_back(GL_REAL(intruder, size_ratio, intruder, "R = d_i / d"));
-    v.push_back(choice_key<IntruderMotion>(
-        "intruder", "motion", "vertical degree of freedom of the intruder",
-        {"fixed", "free_z", "spring_z"},
-        [](CaseSpec& c) -> IntruderMotion& { return c.intruder.motion; }));
-    v.push_back(GL_REAL(intruder, spring_stiffness, intruder, "N/m, vertical spring (spring_z)"));
-    v.push_back(choice_key<IntruderRotation>(
-        "intruder", "rotation", "rotation of the intruder about y", {"none", "free", "imposed"},
-        [](CaseSpec& c) -> IntruderRotation& { return c.intruder.rotation; }));
-    v.push_back(GL_REAL(intruder, angular_velocity_scaled, intruder,
-                        "omega0* = omega0 / gamma0 about +y (rotation = \"imposed\")"));
-    v.push_back(GL_REAL(flow, pressure, flow, "Pa, overburden pressure P0"));
-    v.push_back(GL_REAL(flow, shear_rate, flow, "1/s, imposed shear rate gamma0"));
-    v.push_back(GL_REAL(flow, slip_velocity, flow, "m/s, u_s = -u0"));
-    v.push_back(KeyDef{"flow", "slip_velocity_scaled", Kind::OptionalReal,
-                       "u*_s = u_s / (gamma0 (d_i + d)); replaces slip_velocity",
-                       {},
-                       [](const CaseSpec& c) -> Value {
-                         if (c.flow.slip_velocity_scaled) return *c.flow.slip_velocity_scaled;
-                         return std::monostate{};
-                       },
-                       [](CaseSpec& c, const Value& v) {
-                         if (std::holds_alternative<double>(v))
-                           c.flow.slip_velocity_scaled = std::get<double>(v);
-                         else
-                           c.flow.slip_velocity_scaled.reset();
-                       }});
-    v.push_back(GL_REAL(domain, length, domain, "l_x / d_i, streamwise (periodic)"));
-    v.push_back(GL_REAL(domain, width, domain, "l_y / d_i, spanwise (periodic)"));
-    v.push_back(GL_REAL(domain, height, domain, "l_z / d_i, between the walls"));
-    v.push_back(GL_REAL(controller, gain, controller, "K~_s, dimensionless stabilising gain"));
-    v.push_back(GL_REAL(controller, exclusion_radius, controller,
-                        "in d_i, no control within this radius of the intruder"));
-    v.push_back(GL_REAL(run, time_step, run, "s"));
-    v.push_back(GL_REAL(run, pressure_time, run, "s, phase 1: walls under +-P0"));
-    v.push_back(GL_REAL(run, settle_time, run, "s, phase 2: fixed volume, not measured"));
-    v.push_back(GL_REAL(run, measure_time, run, "s, phase 3: fixed volume, averaged"));
-    v.push_back(GL_REAL(run, sample_interval, run, "s, between samples in phase 3"));
-    v.push_back(GL_REAL(run, target_sem, run,
-                        "target standard error of F*_L: phase 3 is lengthened until it is reached "
-                        "(0 = off)"));
-    v.push_back(GL_REAL(run, max_measure_time, run,
-                        "s, the longest phase 3 with run.target_sem (0 = 4 x run.measure_time)"));
-    v.push_back(KeyDef{"run", "seed", Kind::Integer, "random seed (>= 0)", {},
-                       [](const CaseSpec& c) -> Value {
-                         return static_cast<std::int64_t>(c.run.seed);
-                       },
-                       [](CaseSpec& c, const Value& v) {
-                         c.run.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(v));
-                       }});
-    v.push_back(KeyDef{"run", "threads", Kind::Integer, "OpenMP threads, 0 = all cores", {},
-                       [](const CaseSpec& c) -> Value {
-                         return static_cast<std::int64_t>(c.run.threads);
-                       },
-                       [](CaseSpec& c, const Value& v) {
-                         c.run.threads = static_cast<int>(std::get<std::int64_t>(v));
-                       }});
-    v.push_back(GL_REAL(output, checkpoint_interval, output, "simulated s, 0 = off"));
-    v.push_back(GL_REAL(output, snapshot_interval, output, "simulated s, 0 = off"));
-    v.push_back(KeyDef{"output", "surface_bins", Kind::Integer,
-                       "about this many equal-area bins on the intruder surface (stress maps)", {},
-                       [](const CaseSpec& c) -> Value {
-                         return static_cast<std::int64_t>(c.output.surface_bins);
-                       },
-                       [](CaseSpec& c, const Value& v) {
-                         // Clamped so that a huge value fails validation, not wraps.
-                         c.output.surface_bins = static_cast<int>(std::clamp<std::int64_t>(
-                             std::get<std::int64_t>(v), -1, 1 << 30));
-                       }});
-    v.push_back(GL_REAL(output, field_bin, output, "in d, xz bin size of the flow field"));
-    v.push_back(GL_REAL(output, dump_interval, output,
-                        "simulated s between LAMMPS dump files (dumps/), 0 = off"));
-    v.push_back(choice_key<VtkCompression>(
-        "output", "vtk_compression", "binary arrays of the ParaView files", {"zlib", "none"},
-        [](CaseSpec& c) -> VtkCompression& { return c.output.vtk_compression; }));
-    return v;
-  }();
-  return k;
-}
-#undef GL_REAL
-
-const KeyDef* find_key(std::string_view section, std::string_view name) {
-  for (const auto& k : keys())
-    if (k.section == section && k.name == name) return &k;
-  return nullptr;
-}
+using namespace case_table;
 
 std::vector<std::string_view> section_names() {
   std::vector<std::string_view> s;
@@ -280,15 +140,6 @@ Raw raw_from_node(const toml::node& n, std::string origin) {
 }
 
 // Internal: a bad value of a named key; the caller adds where it came from.
-struct KeyError {
-  std::string key;
-  std::string message;  // "flow.pressure = -5: must be > 0 (Pa)"
-};
-
-[[noreturn]] void bad(const std::string& key, const std::string& value,
-                      const std::string& allowed) {
-  throw KeyError{key, fmt::format("{} = {}: {}", key, value, allowed)};
-}
 
 std::string allowed_choices(const KeyDef& k) {
   std::string list;
@@ -426,132 +277,6 @@ void apply_override(const std::string& expr, Entries& out) {
   out[k->full()] = {k, r};
 }
 
-// Out-of-range and consistency checks; throws KeyError naming one key.
-void check(const CaseSpec& c) {
-  // As the user would write it (-5, 1e-05); derived limits to 4 digits.
-  auto num = [](double v) { return fmt::format("{}", v); };
-  auto lim = [](double v) { return fmt::format("{:.4g}", v); };
-  auto finite = [&](const char* key, double v, const char* unit) {
-    if (!std::isfinite(v)) bad(key, num(v), fmt::format("must be a finite number ({})", unit));
-  };
-  for (const auto& k : keys()) {
-    const Value v = k.get(c);
-    if (auto d = std::get_if<double>(&v)) finite(k.full().c_str(), *d, k.comment.data());
-  }
-  auto positive = [&](const char* key, double v, const char* unit) {
-    if (!(v > 0)) bad(key, num(v), fmt::format("must be > 0 ({})", unit));
-  };
-  auto nonneg = [&](const char* key, double v, const char* unit) {
-    if (!(v >= 0)) bad(key, num(v), fmt::format("must be >= 0 ({})", unit));
-  };
-  positive("bed.diameter", c.bed.diameter, "m");
-  if (!(c.bed.polydispersity >= 0 && c.bed.polydispersity < 0.5))
-    bad("bed.polydispersity", num(c.bed.polydispersity),
-        "must be in [0, 0.5) (fraction of d; 0.1 = +-10%)");
-  positive("bed.density", c.bed.density, "kg/m3");
-  positive("material.youngs_modulus", c.material.youngs_modulus, "Pa");
-  if (!(c.material.poisson_ratio >= 0 && c.material.poisson_ratio < 0.5))
-    bad("material.poisson_ratio", num(c.material.poisson_ratio),
-        "must be in [0, 0.5) (0.5 is incompressible; use 0.49)");
-  nonneg("material.friction", c.material.friction, "mu_p");
-  if (!(c.material.restitution > 0 && c.material.restitution <= 1))
-    bad("material.restitution", num(c.material.restitution), "must be in (0, 1]");
-  // Below R = 0.5 the "intruder" fits the pores of the bed and the paper's
-  // lift scaling has no meaning; R = 0.5 still lets sub-bed sizes be tried.
-  if (!(c.intruder.size_ratio >= 0.5))
-    bad("intruder.size_ratio", num(c.intruder.size_ratio), "must be >= 0.5 (R = d_i / d)");
-  positive("intruder.spring_stiffness", c.intruder.spring_stiffness, "N/m");
-  if (c.intruder.angular_velocity_scaled != 0 &&
-      c.intruder.rotation != IntruderRotation::Imposed)
-    bad("intruder.angular_velocity_scaled", num(c.intruder.angular_velocity_scaled),
-        "is only used with intruder.rotation = \"imposed\"; set rotation = \"imposed\" or "
-        "leave angular_velocity_scaled at 0");
-  positive("flow.pressure", c.flow.pressure, "Pa");
-  // gamma0 = 0 gives I = 0, so the controller gain K_s and u*_s are undefined.
-  positive("flow.shear_rate", c.flow.shear_rate, "1/s; 0 makes I = 0 and K_s undefined");
-  const double d = c.bed.diameter, di = c.intruder_diameter();
-  if (c.flow.slip_velocity_scaled) {
-    const double expect = *c.flow.slip_velocity_scaled * c.flow.shear_rate * (di + d);
-    if (std::abs(c.flow.slip_velocity - expect) > 1e-9 * std::max(1.0, std::abs(expect)))
-      bad("flow.slip_velocity", num(c.flow.slip_velocity),
-          fmt::format("must equal slip_velocity_scaled * shear_rate * (d_i + d) = {} m/s",
-                      lim(expect)));
-  }
-  nonneg("controller.gain", c.controller.gain, "K~_s; 0 = no controller");
-  nonneg("controller.exclusion_radius", c.controller.exclusion_radius, "intruder diameters");
-
-  // Domain: the periodic box must hold the intruder and a contacting shell
-  // of the largest bed particles on each side; with the controller on, the
-  // exclusion sphere must fit in one periodic cell (else it overlaps its own
-  // image and the controller acts on almost nothing near the intruder row).
-  // The walls must leave room for the exclusion sphere plus two of the
-  // largest bed particles on each side (so the flow between wall and
-  // intruder is not just the wall roughness).
-  const double dmax = d * (1 + c.bed.polydispersity);
-  const double excl = c.controller.gain > 0 ? 2 * c.controller.exclusion_radius : 0.0;
-  const double min_lw = std::max(1 + 2 * dmax / di, excl);
-  for (auto [key, v] : {std::pair{"domain.length", c.domain.length},
-                        std::pair{"domain.width", c.domain.width}})
-    if (!(v >= min_lw))
-      bad(key, num(v),
-          c.controller.gain > 0
-              ? fmt::format("must be >= {} intruder diameters (the larger of 1 + 2 d_max/d_i = {} "
-                            "and 2 * controller.exclusion_radius = {})",
-                            lim(min_lw), lim(1 + 2 * dmax / di), lim(excl))
-              : fmt::format("must be >= {} intruder diameters (1 + 2 d_max/d_i: the intruder and "
-                            "a shell of the largest bed particles; controller off)",
-                            lim(min_lw)));
-  const double min_h = std::max(1.0, excl) + 4 * dmax / di;
-  if (!(c.domain.height >= min_h))
-    bad("domain.height", num(c.domain.height),
-        fmt::format("must be >= {} intruder diameters (max(1, 2 * controller.exclusion_radius "
-                    "if the controller is on) + 4 d_max/d_i)",
-                    lim(min_h)));
-
-  positive("run.time_step", c.run.time_step, "s");
-  nonneg("run.pressure_time", c.run.pressure_time, "s");
-  nonneg("run.settle_time", c.run.settle_time, "s");
-  positive("run.measure_time", c.run.measure_time, "s");
-  positive("run.sample_interval", c.run.sample_interval, "s");
-  if (c.run.sample_interval > c.run.measure_time)
-    bad("run.sample_interval", num(c.run.sample_interval),
-        fmt::format("must be <= run.measure_time = {} s", num(c.run.measure_time)));
-  if (c.run.sample_interval < c.run.time_step)
-    bad("run.sample_interval", num(c.run.sample_interval),
-        fmt::format("must be >= run.time_step = {} s (one sample per step at most)",
-                    num(c.run.time_step)));
-  nonneg("run.target_sem", c.run.target_sem, "standard error of F*_L; 0 = off");
-  nonneg("run.max_measure_time", c.run.max_measure_time, "s; 0 = 4 x run.measure_time");
-  if (c.run.max_measure_time > 0 && c.run.max_measure_time < c.run.measure_time)
-    bad("run.max_measure_time", num(c.run.max_measure_time),
-        fmt::format("must be >= run.measure_time = {} s (or 0 = 4 x run.measure_time)",
-                    num(c.run.measure_time)));
-  if (c.run.threads < 0) bad("run.threads", std::to_string(c.run.threads), "must be >= 0 (0 = all cores)");
-  // seed is unsigned in CaseSpec; TOML integers are signed, so > 2^63 cannot
-  // be written back.
-  if (c.run.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    bad("run.seed", std::to_string(c.run.seed), "must be in [0, 2^63)");
-  nonneg("output.checkpoint_interval", c.output.checkpoint_interval, "simulated s; 0 = off");
-  nonneg("output.snapshot_interval", c.output.snapshot_interval, "simulated s; 0 = off");
-  nonneg("output.dump_interval", c.output.dump_interval, "simulated s; 0 = off");
-  // At least 2 polar bands x 4 azimuthal sectors; the upper bound keeps the
-  // map's memory and the CSV small (a bin must still see many contacts).
-  if (c.output.surface_bins < 8 || c.output.surface_bins > 100000)
-    bad("output.surface_bins", std::to_string(c.output.surface_bins), "must be in [8, 100000]");
-  if (!(c.output.field_bin >= 0.05 && c.output.field_bin <= 10))
-    bad("output.field_bin", num(c.output.field_bin), "must be in [0.05, 10] bed diameters d");
-
-  // Hertz contacts need a fraction of the Rayleigh time of the smallest particle.
-  const double r_min = 0.5 * d * (1 - c.bed.polydispersity);
-  const double t_r = contact::rayleigh_time(r_min, c.bed.density, c.material.youngs_modulus,
-                                            c.material.poisson_ratio);
-  if (c.run.time_step > 0.2 * t_r)
-    bad("run.time_step", num(c.run.time_step),
-        fmt::format("must be <= 0.2 t_R = {} s (Rayleigh time t_R = {} s of the smallest bed "
-                    "particle, r_min = {} m, E = {} Pa)",
-                    lim(0.2 * t_r), lim(t_r), lim(r_min), num(c.material.youngs_modulus)));
-}
-
 CaseSpec from_entries(const Entries& entries, const std::string& source) {
   CaseSpec c;
   std::map<std::string, std::string> origin;
@@ -569,7 +294,7 @@ CaseSpec from_entries(const Entries& entries, const std::string& source) {
     c.flow.slip_velocity =
         *c.flow.slip_velocity_scaled * c.flow.shear_rate * (c.intruder_diameter() + c.bed.diameter);
   try {
-    check(c);
+    check_case(c);
   } catch (const KeyError& err) {
     const auto it = origin.find(err.key);
     std::string where = it != origin.end() ? it->second : source;
@@ -631,7 +356,7 @@ CaseSpec load_case(const std::string& path, const std::vector<std::string>& over
 
 void validate_case(const CaseSpec& c) {
   try {
-    check(c);
+    check_case(c);
   } catch (const KeyError& err) {
     throw CaseError(err.message);
   }
