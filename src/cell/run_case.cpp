@@ -253,7 +253,8 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, const
   nlohmann::json j = run_summary(cell, samples, profile, perf);
   j["adaptive_measure"] = adaptive.summary(cell, samples);
   j["case"] = io::case_to_json(c);  // the case as given (adaptive_measure says how long phase 3 ran)
-  j["neighbourhood"] = measure::to_json(micro.neighbourhood(c.flow.slip_velocity, sc0.d));
+  const auto lines = micro.pathlines();  // for pathlines.csv and the blocking indicator
+  j["neighbourhood"] = measure::to_json(micro.neighbourhood(c.flow.slip_velocity, sc0.d, lines));
   if (domain) {
     // Each rank's share, summed over the ranks: the means per rank.
     const auto st = domain->statistics();
@@ -274,7 +275,7 @@ nlohmann::json run_case(const io::CaseSpec& c, const std::string& out_dir, const
   profile.write((fs::path(out_dir) / "velocity_profile.csv").string());
   if (!measure::write_timeseries(ts_path, samples))
     throw std::runtime_error("cannot write " + ts_path);
-  micro.write_outputs(sim.time, sim.box, cell.wall_protocol().walls().half_gap);
+  micro.write_outputs(sim.time, sim.box, cell.wall_protocol().walls().half_gap, lines);
   io::write_file_atomically(summary_path, j.dump(2) + "\n");
   return j;
 }

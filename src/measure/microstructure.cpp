@@ -69,7 +69,8 @@ std::vector<io::PvdEntry> Microstructure::snapshot_entries(std::uint64_t up_to_s
   return entries;
 }
 
-void Microstructure::write_outputs(double time, const Box& box, double half_gap) const {
+void Microstructure::write_outputs(double time, const Box& box, double half_gap,
+                                   const std::vector<PathPoint>& lines) const {
   namespace fs = std::filesystem;
   const fs::path d(s_.out_dir);
   surface_.write_csv((d / "surface.csv").string());
@@ -83,8 +84,7 @@ void Microstructure::write_outputs(double time, const Box& box, double half_gap)
   entries.push_back({time, "field_xz.vti", 2});
   if (!io::write_pvd((d / "run.pvd").string(), entries))
     throw std::runtime_error("cannot write run.pvd");
-  FlowField::write_pathlines((d / "pathlines.csv").string(),
-                             field_.pathlines(s_.path_spacing, s_.path_z_max, s_.path_t_max, s_.path_dt));
+  FlowField::write_pathlines((d / "pathlines.csv").string(), lines);
 }
 
 std::string Microstructure::serialize() const {

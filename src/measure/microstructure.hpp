@@ -56,20 +56,26 @@ class Microstructure {
     return (s_.snapshot_every != 0 && step % s_.snapshot_every == 0) ||
            (s_.dump_every != 0 && step % s_.dump_every == 0);
   }
-  // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv, and for
-  // ParaView field_xz.vti, cell.vtp (box and walls at `time`) and run.pvd
-  // (snapshots: particles part 0, walls part 1; at `time` the cell, part 1,
-  // and the field, part 2).
-  void write_outputs(double time, const Box& box, double half_gap) const;
+  // The pathlines of the mean field so far (pathlines.csv; the blocking
+  // indicator reads them too); none before the field has samples.
+  std::vector<PathPoint> pathlines() const {
+    if (field_.samples() == 0) return {};
+    return field_.pathlines(s_.path_spacing, s_.path_z_max, s_.path_t_max, s_.path_dt);
+  }
+  // DIR/surface.csv, surface.vtp, field_xz.csv, pathlines.csv (`lines`, from
+  // pathlines()), and for ParaView field_xz.vti, cell.vtp (box and walls at
+  // `time`) and run.pvd (snapshots: particles part 0, walls part 1; at
+  // `time` the cell, part 1, and the field, part 2).
+  void write_outputs(double time, const Box& box, double half_gap,
+                     const std::vector<PathPoint>& lines) const;
   // The surroundings' scalars of the maps so far (measure/neighbourhood.hpp),
   // with the trailing region one bed diameter `d` wide, and the blocking
-  // indicator of the pathlines that pathlines.csv holds.
-  NeighbourhoodScalars neighbourhood(double slip_velocity, double d) const {
+  // indicator of `lines` (pathlines()).
+  NeighbourhoodScalars neighbourhood(double slip_velocity, double d,
+                                     const std::vector<PathPoint>& lines) const {
     auto n = neighbourhood_scalars(surface_.bins(), field_.bins(), s_.intruder_radius, d,
                                    slip_velocity);
-    if (field_.samples() > 0)
-      n.passes_over_top = passes_over_top(
-          field_.pathlines(s_.path_spacing, s_.path_z_max, s_.path_t_max, s_.path_dt), slip_velocity);
+    n.passes_over_top = passes_over_top(lines, slip_velocity);
     return n;
   }
 
